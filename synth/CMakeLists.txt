@@ -1,6 +1,7 @@
 # smcsynth::synth — LMI layer, analyses, recipes, emission; and the `synth` CLI.
 find_package(CSDP REQUIRED)
 find_package(SLICOT REQUIRED)
+find_package(LAPACK REQUIRED)  # also BLAS: the doubling Riccati solver calls dgemm/dgetrf directly
 find_package(nlohmann_json 3.2 REQUIRED)
 find_package(CLI11 2.0 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
@@ -14,7 +15,7 @@ set_target_properties(smcsynth_synth PROPERTIES EXPORT_NAME synth OUTPUT_NAME sm
 target_include_directories(smcsynth_synth PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(smcsynth_synth PUBLIC smcsynth::verify smcsynth::models smcsynth::runtime
-                      PRIVATE CSDP::CSDP SLICOT::SLICOT tomlplusplus::tomlplusplus
+                      PRIVATE CSDP::CSDP SLICOT::SLICOT LAPACK::LAPACK tomlplusplus::tomlplusplus
                               $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 smcsynth_strict(smcsynth_synth)
 

@@ -137,3 +137,33 @@ TEST(CliDare, UsageErrorsNameTheArgument) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliDare, MethodOptionSelectsTheAlgorithmAndBothAgree) {
+  const auto a = run_synth(with(kLaub, {"--json"}));
+  const auto s = run_synth(with(kLaub, {"--json", "--method", "schur"}));
+  const auto d = run_synth(with(kLaub, {"--json", "--method", "doubling"}));
+  ASSERT_EQ(a.exit_code, 0) << describe(a);
+  ASSERT_EQ(s.exit_code, 0) << describe(s);
+  ASSERT_EQ(d.exit_code, 0) << describe(d);
+  const auto ja = parse_stdout(a), js = parse_stdout(s), jd = parse_stdout(d);
+  EXPECT_EQ(ja["method"], "doubling") << ja["doubling_fallback_reason"];
+  EXPECT_EQ(js["method"], "schur");
+  EXPECT_EQ(jd["method"], "doubling");
+  EXPECT_GT(jd["doubling_steps"].get<int>(), 0);
+  const Eigen::MatrixXd Xs = json_to_matrix(js["X"]), Xd = json_to_matrix(jd["X"]);
+  EXPECT_LE((Xs - Xd).norm(), 1e-12 * Xs.norm());
+  // Singular R: doubling alone refuses (exit 1, no X), auto falls back to SB02OD.
+  const std::vector<std::string> singular = {"dare", "--A", "[[2,-1],[1,0]]", "--B", "[[1],[0]]",
+                                             "--Q", "[[0,0],[0,1]]", "--R", "[[0]]", "--json"};
+  const auto ds = run_synth(with(singular, {"--method", "doubling"}));
+  EXPECT_EQ(ds.exit_code, 1) << describe(ds);
+  EXPECT_NE(parse_stdout(ds)["message"].get<std::string>().find("rcond(R)"), std::string::npos) << describe(ds);
+  const auto as = run_synth(singular);
+  ASSERT_EQ(as.exit_code, 0) << describe(as);
+  EXPECT_EQ(parse_stdout(as)["method"], "schur");
+  expect_usage_error(with(kLaub, {"--method", "qz"}), "--method");
+}
+
+}  // namespace

@@ -5,6 +5,7 @@
 // the properties every accepted answer must have (residual, stable closed loop, symmetry).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -538,6 +539,110 @@ TEST(RiccatiProperties, SummaryNamesStatusAndEquation) {
   EXPECT_EQ(d.summary().rfind("DARE solved", 0), 0U) << d.summary();
   EXPECT_LT(d.closed_loop_margin(), 1.0);
   EXPECT_EQ(d.pencil_eigs.size(), 4);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ doubling vs Schur
+
+namespace {
+
+using smc::synth::riccati::RiccatiMethod;
+
+RiccatiOptions with(RiccatiMethod m) {
+  RiccatiOptions o;
+  o.method = m;
+  return o;
+}
+
+TEST(RiccatiMethods, DoublingAndSchurAgreeOnRandomProblemsWithAndWithoutS) {
+  std::mt19937 gen(2468);
+  for (int n : {1, 3, 8, 20, 40, 64}) {  // both sides of the BLAS threshold (32)
+    for (bool cross : {false, true}) {
+      const int m = std::max(1, n / 3);
+      const auto p = random_problem(gen, n, m, 1.3, cross);
+      SCOPED_TRACE("n = " + std::to_string(n) + (cross ? ", with S" : ""));
+      const auto d = solve_dare(p.A, p.B, p.Q, p.R, p.S, with(RiccatiMethod::Doubling));
+      const auto s = solve_dare(p.A, p.B, p.Q, p.R, p.S, with(RiccatiMethod::Schur));
+      expect_valid(d, true, p.A, p.B, p.Q, p.R, p.S);
+      expect_valid(s, true, p.A, p.B, p.Q, p.R, p.S);
+      EXPECT_EQ(d.method, "doubling");
+      EXPECT_EQ(s.method, "schur");
+      EXPECT_GT(d.doubling_steps, 0);
+      EXPECT_LE(rel_err(d.X, s.X), 1e-10 * std::max(1.0, 1.0 / s.rcond)) << d.summary() << " | " << s.summary();
+      // Doubling's pencil spectrum is λ(A − BK) and the reciprocals: compare the moduli.
+      std::vector<double> md, ms;
+      for (Eigen::Index k = 0; k < d.pencil_eigs.size(); ++k) md.push_back(std::min(std::abs(d.pencil_eigs(k)), 1e12));
+      for (Eigen::Index k = 0; k < s.pencil_eigs.size(); ++k) ms.push_back(std::min(std::abs(s.pencil_eigs(k)), 1e12));
+      std::sort(md.begin(), md.end());
+      std::sort(ms.begin(), ms.end());
+      ASSERT_EQ(md.size(), ms.size());
+      for (std::size_t k = 0; k < md.size(); ++k) EXPECT_NEAR(md[k], ms[k], 1e-6 * std::max(1.0, ms[k]));
+      EXPECT_GT(d.rcond, 0.0);
+      EXPECT_LE(d.rcond, 1.0);
+    }
+  }
+}
+
+TEST(RiccatiMethods, AutomaticUsesDoublingWhenItIsSound) {
+  // DAREX 4.1 (X = diag(1..n)) at n = 50: nilpotent A, well-conditioned R.
+  const int n = 50;
+  MatrixXd A = MatrixXd::Zero(n, n);
+  for (int i = 0; i + 1 < n; ++i) A(i, i + 1) = 1.0;
+  MatrixXd B = MatrixXd::Zero(n, 1);
+  B(n - 1, 0) = 1.0;
+  const auto r = solve_dare(A, B, MatrixXd::Identity(n, n), mat(1, 1, {1.0}));
+  expect_valid(r, true, A, B, MatrixXd::Identity(n, n), mat(1, 1, {1.0}));
+  EXPECT_EQ(r.method, "doubling") << r.doubling_fallback_reason;
+  EXPECT_TRUE(r.doubling_fallback_reason.empty());
+  EXPECT_LE(rel_err(r.X, MatrixXd(VectorXd::LinSpaced(n, 1.0, n).asDiagonal())), 1e-13);
+}
+
+TEST(RiccatiMethods, AutomaticFallsBackToSchurForSingularR) {
+  // DAREX 1.1: R = 0, no R⁻¹ for doubling; SB02OD's extended pencil handles it.
+  const MatrixXd A = mat(2, 2, {2, -1, 1, 0}), B = mat(2, 1, {1, 0}), Q = mat(2, 2, {0, 0, 0, 1}),
+                 R = mat(1, 1, {0});
+  const auto r = solve_dare(A, B, Q, R);
+  expect_valid(r, true, A, B, Q, R);
+  EXPECT_EQ(r.method, "schur");
+  EXPECT_NE(r.doubling_fallback_reason.find("rcond(R)"), std::string::npos) << r.doubling_fallback_reason;
+  const auto d = solve_dare(A, B, Q, R, MatrixXd(), with(RiccatiMethod::Doubling));
+  EXPECT_EQ(d.status, RiccatiStatus::NumericalFailure) << d.summary();
+  EXPECT_EQ(d.X.size(), 0);
+}
+
+TEST(RiccatiMethods, AutomaticFallsBackToSchurNearTheUnitCircle) {
+  // DAREX 2.1 at r = 1e8: max |λ(A − BK)| ≈ 1 − 1e-4, where doubling loses digits.
+  const MatrixXd A = mat(2, 2, {4, 3, -4.5, -3.5}), B = mat(2, 1, {1, -1}), Q = mat(2, 2, {9, 6, 6, 4}),
+                 R = mat(1, 1, {1e8});
+  const auto r = solve_dare(A, B, Q, R);
+  expect_valid(r, true, A, B, Q, R);
+  EXPECT_EQ(r.method, "schur");
+  EXPECT_NE(r.doubling_fallback_reason.find("doubling_max_spectral_radius"), std::string::npos)
+      << r.doubling_fallback_reason;
+}
+
+TEST(RiccatiMethods, DoublingReportsFailuresWithoutAnX) {
+  const MatrixXd A = mat(2, 2, {2, 0, 0, 0.5}), B = mat(2, 1, {0, 1}), Q = MatrixXd::Identity(2, 2), R = mat(1, 1, {1});
+  const auto d = solve_dare(A, B, Q, R, MatrixXd(), with(RiccatiMethod::Doubling));
+  EXPECT_FALSE(smc::synth::riccati::is_usable(d.status)) << d.summary();
+  EXPECT_EQ(d.X.size(), 0);
+  EXPECT_NE(d.message.find("not stabilisable"), std::string::npos) << d.message;
+  // Automatic: doubling fails, SB02OD then reports the evidence.
+  expect_no_solution(solve_dare(A, B, Q, R), "not stabilisable");
+  EXPECT_THROW(solve_care(A, B, Q, R, MatrixXd(), with(RiccatiMethod::Doubling)), std::invalid_argument);
+}
+
+TEST(RiccatiMethods, DoublingOptionsAreValidated) {
+  RiccatiOptions o;
+  o.max_doubling_steps = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = RiccatiOptions{};
+  o.doubling_max_spectral_radius = 1.5;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = RiccatiOptions{};
+  o.doubling_min_rcond_r = 0.0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// `synth dare --A M --B M --Q M --R M [--S M] [--json]`
+// `synth dare --A M --B M --Q M --R M [--S M] [--method auto|schur|doubling] [--json]`
 #include "dare_command.hpp"
 
 #include <CLI/CLI.hpp>
@@ -36,10 +36,16 @@ CLI::App* add_dare_command(CLI::App& app, DareArgs& args) {
                   "(a warm-up) when N > 1")
       ->type_name("N")
       ->capture_default_str();
+  cmd->add_option("--method", args.method,
+                  "auto: structure-preserving doubling, SB02OD when doubling fails a check or R is "
+                  "ill-conditioned; schur: SB02OD only; doubling: doubling only")
+      ->check(CLI::IsMember({"auto", "schur", "doubling"}))
+      ->capture_default_str();
   cmd->footer(
       "Equation: X = A'XA - (A'XB + S)(R + B'XB)^-1 (B'XA + S') + Q, K = (R + B'XB)^-1 (B'XA + S'),\n"
-      "u = -K x. Method: SLICOT SB02OD (ordered QZ on the extended pencil), Newton refinement,\n"
-      "then independent checks: pencil spectrum, eig(A - BK) inside the unit circle, residual.\n\n" +
+      "u = -K x. Methods: structure-preserving doubling (auto, when R is well conditioned) and\n"
+      "SLICOT SB02OD (ordered QZ on the extended pencil); Newton refinement, then independent\n"
+      "checks: eig(A - BK) inside the unit circle, residual, symmetry.\n\n" +
       exit_code_help());
   return cmd;
 }
@@ -93,6 +99,9 @@ nlohmann::json to_json(const RiccatiResult& r, Eigen::Index n, Eigen::Index m, b
   j["asymmetry"] = json_number(r.asymmetry);
   j["pencil_eigs"] = json_eigs(r.pencil_eigs);
   j["slicot_info"] = r.slicot_info;
+  j["method"] = r.method;
+  j["doubling_steps"] = r.doubling_steps;
+  j["doubling_fallback_reason"] = r.doubling_fallback_reason;
   j["solve_seconds"] = json_number(timing.median);
   j["solve_seconds_first"] = json_number(timing.first);
   j["solve_runs"] = timing.runs;
@@ -112,6 +121,10 @@ void print_report(std::ostream& out, const RiccatiResult& r, const Timing& timin
         << r.newton_steps << " Newton step" << (r.newton_steps == 1 ? "" : "s") << ")\n";
   }
   out << "rcond (U11): " << fmt(r.rcond) << ", pencil compression rcond: " << fmt(r.pencil_rcond) << '\n';
+  out << "method: " << r.method;
+  if (r.doubling_steps > 0) out << " (" << r.doubling_steps << " doubling steps)";
+  if (!r.doubling_fallback_reason.empty()) out << "; doubling abandoned: " << one_line(r.doubling_fallback_reason);
+  out << '\n';
   out << "solve time: " << fmt(timing.median) << " s";
   if (timing.runs > 1) out << " (median of " << timing.runs - 1 << " runs after a warm-up of " << fmt(timing.first) << " s)";
   out << '\n';
@@ -156,6 +169,12 @@ int run_dare(const DareArgs& args) {
     throw std::invalid_argument("--repeat: expected an integer in [1, 100000], got " + std::to_string(args.repeat));
   }
 
+  riccati::RiccatiOptions options;
+  if (args.method == "schur") options.method = riccati::RiccatiMethod::Schur;
+  else if (args.method == "doubling") options.method = riccati::RiccatiMethod::Doubling;
+  else if (args.method == "auto") options.method = riccati::RiccatiMethod::Automatic;
+  else throw std::invalid_argument("--method: expected auto, schur or doubling, got '" + args.method + "'");
+
   RiccatiResult result;
   Timing timing;
   timing.runs = args.repeat;
@@ -164,7 +183,7 @@ int run_dare(const DareArgs& args) {
     std::vector<double> seconds;
     for (int k = 0; k < args.repeat; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
-      result = riccati::solve_dare(A, B, Q, R, S);
+      result = riccati::solve_dare(A, B, Q, R, S, options);
       seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     timing.first = seconds.front();

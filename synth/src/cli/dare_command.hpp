@@ -13,6 +13,7 @@ struct DareArgs {
   std::string A, B, Q, R, S;  ///< matrix texts (matrix_parse.hpp syntax); S may be empty (= 0)
   bool S_given = false;       ///< --S was on the command line (an empty --S '' is an error)
   bool json = false;          ///< one JSON document on stdout instead of the text report
+  std::string method = "auto";  ///< auto | schur | doubling (riccati::RiccatiMethod)
   int repeat = 1;             ///< solve this many times (timing); the first is a warm-up when > 1
 };
 

@@ -1,5 +1,6 @@
 // Algebraic Riccati equations by SLICOT SB02OD (extended pencil, ordered QZ), with symplectic
-// balancing, Newton refinement in correction form (SB03MD for the Stein / Lyapunov step) and
+// balancing, Newton refinement in correction form (squared Smith or SB03MD for the Stein step,
+// SB03MD for the Lyapunov step) and
 // independent checks of every answer (pencil spectrum, closed loop, symmetry, residual).
 #include "smc/synth/riccati/riccati.hpp"
 
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "../format_number.hpp"
+#include "doubling.hpp"
 #include "slicot.hpp"
 
 namespace smc::synth::riccati {
@@ -350,6 +352,158 @@ std::string boundary_name(Kind kind) { return kind == Kind::Discrete ? "the unit
 
 // ------------------------------------------------------------------ the solver
 
+/// Shared by both methods: the failure exit (never a wrong X: only the evidence stays).
+RiccatiResult& fail_with(RiccatiResult& out, RiccatiStatus status, std::string message, const std::string& cause) {
+  out.status = status;
+  out.X.resize(0, 0);
+  out.K.resize(0, 0);
+  out.message = cause.empty() ? std::move(message) : message + "; " + cause;
+  return out;
+}
+
+/// Shared by both methods: from a candidate X (original coordinates, symmetric), Newton
+/// refinement, the gain, the closed-loop eigenvalues and the status. Returns false (and
+/// sets status/message, clearing X) when X is not usable; `diagnose_cause` adds the PBH
+/// diagnosis to such a message.
+bool finish(Kind kind, const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R, const MatrixXd& S,
+            MatrixXd X, const RiccatiOptions& options, bool diagnose_cause, RiccatiResult& out) {
+  const Index n = A.rows();
+  const double tol = options.boundary_tolerance;
+  auto cause = [&] { return diagnose_cause ? diagnose(kind, A, B, Q, R, S, tol) : std::string(); };
+  Evaluation ev = evaluate(kind, A, B, Q, R, S, X);
+  if (!ev.ok) {
+    fail_with(out, RiccatiStatus::NumericalFailure,
+              kind == Kind::Discrete ? "R + BᵀXB is singular at the computed X" : "the gain K is not finite", cause());
+    return false;
+  }
+  double residual = relative(ev, X);
+  out.residual_unrefined = residual;
+
+  // Newton refinement in correction form: Acᵀ Δ Ac − Δ = −F(X) (Hewer 1971) or
+  // Acᵀ Δ + Δ Ac = −F(X) (Kleinman 1968), Ac = A − BK(X); a step is kept only if it
+  // lowers the residual.
+  const double trigger = options.newton_trigger * static_cast<double>(n) * kEps;
+  for (int step = 0; step < options.max_newton_steps && residual > trigger; ++step) {
+    const MatrixXd Ac = A - B * ev.K;
+    MatrixXd Delta;
+    // DARE: the squared Smith iteration first (BLAS-3 products only; the closed loop is
+    // stable here unless X is wrong), SB03MD's Schur method when it does not converge.
+    const bool smith = kind == Kind::Discrete && detail::solve_stein_by_squared_smith(Ac, -ev.F, Delta, 24);
+    if (!smith && !solve_stein_or_lyapunov(kind, Ac, -ev.F, Delta)) break;
+    const MatrixXd X1 = sym(X + Delta);
+    Evaluation ev1 = evaluate(kind, A, B, Q, R, S, X1);
+    const double r1 = relative(ev1, X1);
+    if (!(r1 < residual)) break;  // keep the better of before / after
+    const bool slow = !(r1 < 0.5 * residual);
+    X = X1;
+    ev = std::move(ev1);
+    residual = r1;
+    ++out.newton_steps;
+    if (slow) break;  // at the rounding floor: a further step cannot gain much
+  }
+
+  out.X = X;
+  out.K = ev.K;
+  out.residual = residual;
+  out.closed_loop_eigs = Eigen::EigenSolver<MatrixXd>(A - B * out.K, false).eigenvalues();
+
+  for (Index k = 0; k < out.closed_loop_eigs.size(); ++k) {
+    if (unstable_or_boundary(kind, out.closed_loop_eigs(k), tol)) {
+      std::string msg = "the computed X does not stabilise: A − BK has the eigenvalue " + num(out.closed_loop_eigs(k)) +
+                        (kind == Kind::Discrete ? " with |λ| ≥ 1 − " : " with Re λ ≥ −") + num(tol);
+      fail_with(out, RiccatiStatus::NoStabilizingSolution, std::move(msg), cause());
+      return false;
+    }
+  }
+  if (!(residual <= options.residual_tolerance)) {
+    out.status = RiccatiStatus::Inaccurate;
+    out.message = "relative residual " + num(residual) + " > residual_tolerance " + num(options.residual_tolerance) +
+                  " (rcond of U11 " + num(out.rcond) + ")";
+    return true;
+  }
+  if (out.asymmetry > std::sqrt(kEps) && out.newton_steps == 0) {
+    // The stable subspace is not numerically Lagrangian and Newton did not re-derive X.
+    out.status = RiccatiStatus::Inaccurate;
+    out.message = "the computed X is far from symmetric before symmetrisation (‖Z − Zᵀ‖/‖Z‖ = " +
+                  num(out.asymmetry) + ")";
+    return true;
+  }
+  out.status = RiccatiStatus::Solved;
+  out.message.clear();
+  return true;
+}
+
+/// The problem after symplectic balancing x = D x̃: Ã = D⁻¹AD, B̃ = D⁻¹B, Q̃ = DQD, S̃ = DS,
+/// and X = D⁻¹X̃D⁻¹.
+struct Balanced {
+  VectorXd dinv;
+  MatrixXd A, B, Q, S;
+};
+
+/// DARE by doubling (doubling.hpp) on the balanced problem, with S eliminated through R⁻¹.
+/// Fills `out` (method "doubling"); returns false when the doubling answer is not Solved,
+/// with the reason in out.message. `diagnose_cause` as for finish().
+bool dare_by_doubling(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R, const MatrixXd& S,
+                      const Balanced& bal, const RiccatiOptions& options, bool diagnose_cause, RiccatiResult& out) {
+  out.method = "doubling";
+  const Index n = A.rows();
+  const Eigen::PartialPivLU<MatrixXd> lu(R);
+  const double rc = lu.rcond();
+  out.pencil_rcond = std::isfinite(rc) ? rc : 0.0;
+  if (!(out.pencil_rcond > options.doubling_min_rcond_r)) {
+    fail_with(out, RiccatiStatus::NumericalFailure,
+              "doubling needs a well-conditioned R: rcond(R) = " + num(out.pencil_rcond) + " ≤ " +
+                  num(options.doubling_min_rcond_r),
+              diagnose_cause ? diagnose(Kind::Discrete, A, B, Q, R, S, options.boundary_tolerance) : std::string());
+    return false;
+  }
+  // Ã − B̃R⁻¹S̃ᵀ, G = B̃R⁻¹B̃ᵀ, H = Q̃ − S̃R⁻¹S̃ᵀ.
+  const MatrixXd RinvBt = lu.solve(bal.B.transpose());
+  const MatrixXd G = sym(bal.B * RinvBt);
+  MatrixXd As = bal.A;
+  MatrixXd H = bal.Q;
+  if (S.norm() > 0.0) {
+    const MatrixXd RinvSt = lu.solve(bal.S.transpose());
+    As -= bal.B * RinvSt;
+    H = sym(H - bal.S * RinvSt);
+  }
+  const detail::DoublingSolution ds =
+      detail::solve_dare_by_doubling(As, G, H, options.max_doubling_steps, 64.0 * kEps * static_cast<double>(n));
+  out.doubling_steps = ds.iterations;
+  if (!ds.converged) {
+    fail_with(out, RiccatiStatus::NumericalFailure, "doubling: " + ds.reason,
+              diagnose_cause ? diagnose(Kind::Discrete, A, B, Q, R, S, options.boundary_tolerance) : std::string());
+    return false;
+  }
+  out.asymmetry = ds.asymmetry;
+  const MatrixXd X = bal.dinv.asDiagonal() * ds.X * bal.dinv.asDiagonal();
+  if (!X.allFinite()) {
+    fail_with(out, RiccatiStatus::NumericalFailure, "doubling: X is not finite", std::string());
+    return false;
+  }
+  {
+    const VectorXd lam = Eigen::SelfAdjointEigenSolver<MatrixXd>(X, Eigen::EigenvaluesOnly).eigenvalues().cwiseAbs();
+    out.rcond = std::sqrt((1.0 + lam.minCoeff() * lam.minCoeff()) / (1.0 + lam.maxCoeff() * lam.maxCoeff()));
+  }
+  if (!finish(Kind::Discrete, A, B, Q, R, S, X, options, diagnose_cause, out)) return false;
+  // The symplectic pencil's eigenvalues: the stable λ(A − BK) and their reciprocals.
+  out.pencil_eigs.resize(2 * n);
+  for (Index k = 0; k < n; ++k) {
+    const auto z = out.closed_loop_eigs(k);
+    out.pencil_eigs(k) = z;
+    out.pencil_eigs(n + k) = z == 0.0 ? std::complex<double>(kInf, 0.0) : 1.0 / z;
+  }
+  if (out.status == RiccatiStatus::Solved && !diagnose_cause &&
+      out.closed_loop_margin() > options.doubling_max_spectral_radius) {
+    // Near the unit circle the doubling error grows like 1/(1 − ρ²) (the Stein operator's
+    // separation) while the residual stays small: let the Schur method answer.
+    out.status = RiccatiStatus::Inaccurate;
+    out.message = "max |λ(A − BK)| = " + num(out.closed_loop_margin()) + " > doubling_max_spectral_radius " +
+                  num(options.doubling_max_spectral_radius) + " (closed loop near the unit circle)";
+  }
+  return out.status == RiccatiStatus::Solved;
+}
+
 RiccatiResult solve(Kind kind, const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in, const MatrixXd& R_in,
                     const MatrixXd& S_in, const RiccatiOptions& options) {
   const MatrixXd S = check_problem(A, B, Q_in, R_in, S_in);
@@ -362,33 +516,45 @@ RiccatiResult solve(Kind kind, const MatrixXd& A, const MatrixXd& B, const Matri
     throw std::invalid_argument("R: must be nonsingular for the CARE (it contains R⁻¹); reciprocal condition " +
                                 num(rcond_of(R)));
   }
+  if (kind == Kind::Continuous && options.method == RiccatiMethod::Doubling) {
+    throw std::invalid_argument("RiccatiOptions.method: doubling solves the DARE only; use schur or auto for the CARE");
+  }
+  const double tol = options.boundary_tolerance;
+
+  // Symplectic balancing (both methods).
+  VectorXd d = VectorXd::Ones(n);
+  if (options.scaling) d = balancing_scaling(A, B, Q, R, S);
+  Balanced bal;
+  bal.dinv = d.cwiseInverse();
+  bal.A = bal.dinv.asDiagonal() * A * d.asDiagonal();
+  bal.B = bal.dinv.asDiagonal() * B;
+  bal.Q = d.asDiagonal() * Q * d.asDiagonal();
+  bal.S = d.asDiagonal() * S;
+
+  std::string fallback_reason;
+  int doubling_steps = 0;
+  if (kind == Kind::Discrete && options.method != RiccatiMethod::Schur) {
+    const bool only = options.method == RiccatiMethod::Doubling;
+    RiccatiResult dbl;
+    dbl.discrete_time = true;
+    if (dare_by_doubling(A, B, Q, R, S, bal, options, only, dbl) || only) return dbl;
+    fallback_reason = dbl.message;
+    doubling_steps = dbl.doubling_steps;
+  }
 
   RiccatiResult out;
   out.discrete_time = kind == Kind::Discrete;
-  const double tol = options.boundary_tolerance;
-
-  // Symplectic balancing: x = D x̃, so Ã = D⁻¹AD, B̃ = D⁻¹B, Q̃ = DQD, S̃ = DS and X = D⁻¹X̃D⁻¹.
-  VectorXd d = VectorXd::Ones(n);
-  if (options.scaling) d = balancing_scaling(A, B, Q, R, S);
-  const VectorXd dinv = d.cwiseInverse();
-  const MatrixXd As = dinv.asDiagonal() * A * d.asDiagonal();
-  const MatrixXd Bs = dinv.asDiagonal() * B;
-  const MatrixXd Qs = d.asDiagonal() * Q * d.asDiagonal();
-  const MatrixXd Ss = d.asDiagonal() * S;
-
-  const PencilSolution ps = call_sb02od(kind, As, Bs, Qs, R, Ss, has_s);
+  out.method = "schur";
+  out.doubling_steps = doubling_steps;
+  out.doubling_fallback_reason = std::move(fallback_reason);
+  const PencilSolution ps = call_sb02od(kind, bal.A, bal.B, bal.Q, R, bal.S, has_s);
   out.slicot_info = ps.info;
   out.rcond = ps.rcond;
   out.pencil_rcond = ps.pencil_rcond;
   out.pencil_eigs = ps.eigs;
 
   auto fail = [&](RiccatiStatus status, std::string message) {
-    out.status = status;
-    out.X.resize(0, 0);  // never a wrong X: only the evidence (eigenvalues, rcond) stays
-    out.K.resize(0, 0);
-    const std::string cause = diagnose(kind, A, B, Q, R, S, tol);
-    out.message = cause.empty() ? std::move(message) : message + "; " + cause;
-    return out;
+    return fail_with(out, status, std::move(message), diagnose(kind, A, B, Q, R, S, tol));
   };
 
   // The pencil's spectrum: eigenvalues on the boundary mean no stabilising solution.
@@ -422,77 +588,34 @@ RiccatiResult solve(Kind kind, const MatrixXd& A, const MatrixXd& B, const Matri
       return fail(RiccatiStatus::NumericalFailure, "SB02OD: INFO = " + std::to_string(ps.info));
   }
 
-  MatrixXd X = dinv.asDiagonal() * ps.X * dinv.asDiagonal();
+  MatrixXd X = bal.dinv.asDiagonal() * ps.X * bal.dinv.asDiagonal();
   if (!X.allFinite()) return fail(RiccatiStatus::NumericalFailure, "X is not finite");
   // SB02OD returns a symmetrised X; the symmetry check is on U2 U1⁻¹ itself (a Lagrangian
   // stable subspace makes it symmetric).
   {
-    const MatrixXd Z = dinv.asDiagonal() * ps.Z * dinv.asDiagonal();
+    const MatrixXd Z = bal.dinv.asDiagonal() * ps.Z * bal.dinv.asDiagonal();
     const double znorm = Z.norm();
     out.asymmetry = znorm > 0.0 && Z.allFinite() ? (Z - Z.transpose()).norm() / znorm : 0.0;
   }
-  X = sym(X);
-
-  Evaluation ev = evaluate(kind, A, B, Q, R, S, X);
-  if (!ev.ok) {
-    return fail(RiccatiStatus::NumericalFailure,
-                kind == Kind::Discrete ? "R + BᵀXB is singular at the computed X" : "the gain K is not finite");
-  }
-  double residual = relative(ev, X);
-  out.residual_unrefined = residual;
-
-  // Newton refinement in correction form: Acᵀ Δ Ac − Δ = −F(X) (Hewer 1971) or
-  // Acᵀ Δ + Δ Ac = −F(X) (Kleinman 1968), Ac = A − BK(X); a step is kept only if it
-  // lowers the residual.
-  const double trigger = options.newton_trigger * static_cast<double>(n) * kEps;
-  for (int step = 0; step < options.max_newton_steps && residual > trigger; ++step) {
-    const MatrixXd Ac = A - B * ev.K;
-    MatrixXd Delta;
-    if (!solve_stein_or_lyapunov(kind, Ac, -ev.F, Delta)) break;
-    const MatrixXd X1 = sym(X + Delta);
-    Evaluation ev1 = evaluate(kind, A, B, Q, R, S, X1);
-    const double r1 = relative(ev1, X1);
-    if (!(r1 < residual)) break;  // keep the better of before / after
-    const bool slow = !(r1 < 0.5 * residual);
-    X = X1;
-    ev = std::move(ev1);
-    residual = r1;
-    ++out.newton_steps;
-    if (slow) break;  // at the rounding floor: a further step cannot gain much
-  }
-
-  out.X = X;
-  out.K = ev.K;
-  out.residual = residual;
-  out.closed_loop_eigs = Eigen::EigenSolver<MatrixXd>(A - B * out.K, false).eigenvalues();
-
-  for (Index k = 0; k < out.closed_loop_eigs.size(); ++k) {
-    if (unstable_or_boundary(kind, out.closed_loop_eigs(k), tol)) {
-      std::string msg = "the computed X does not stabilise: A − BK has the eigenvalue " + num(out.closed_loop_eigs(k)) +
-                        (kind == Kind::Discrete ? " with |λ| ≥ 1 − " : " with Re λ ≥ −") + num(tol);
-      return fail(RiccatiStatus::NoStabilizingSolution, std::move(msg));
-    }
-  }
-  if (!(residual <= options.residual_tolerance)) {
-    out.status = RiccatiStatus::Inaccurate;
-    out.message = "relative residual " + num(residual) + " > residual_tolerance " + num(options.residual_tolerance) +
-                  " (rcond of U11 " + num(out.rcond) + ")";
-    return out;
-  }
-  if (out.asymmetry > std::sqrt(kEps) && out.newton_steps == 0) {
-    // The stable subspace is not numerically Lagrangian and Newton did not re-derive X.
-    out.status = RiccatiStatus::Inaccurate;
-    out.message = "U2 U1⁻¹ from the pencil is far from symmetric (‖Z − Zᵀ‖/‖Z‖ = " + num(out.asymmetry) + ")";
-    return out;
-  }
-  out.status = RiccatiStatus::Solved;
-  out.message.clear();
+  finish(kind, A, B, Q, R, S, sym(X), options, true, out);
   return out;
 }
 
 }  // namespace
 
 void RiccatiOptions::validate() const {
+  if (max_doubling_steps < 1) {
+    throw std::invalid_argument("RiccatiOptions.max_doubling_steps: expected ≥ 1, got " +
+                                std::to_string(max_doubling_steps));
+  }
+  if (!(doubling_max_spectral_radius > 0.0) || !(doubling_max_spectral_radius <= 1.0)) {
+    throw std::invalid_argument("RiccatiOptions.doubling_max_spectral_radius: expected a number in (0, 1], got " +
+                                num(doubling_max_spectral_radius));
+  }
+  if (!(doubling_min_rcond_r > 0.0) || !(doubling_min_rcond_r < 1.0)) {
+    throw std::invalid_argument("RiccatiOptions.doubling_min_rcond_r: expected a number in (0, 1), got " +
+                                num(doubling_min_rcond_r));
+  }
   if (max_newton_steps < 0) {
     throw std::invalid_argument("RiccatiOptions.max_newton_steps: expected ≥ 0, got " + std::to_string(max_newton_steps));
   }
@@ -526,6 +649,7 @@ std::string RiccatiResult::summary() const {
     s << (discrete_time ? ", max |λ(A − BK)| " : ", max Re λ(A − BK) ") << num(closed_loop_margin());
   }
   s << ", " << newton_steps << " Newton step" << (newton_steps == 1 ? "" : "s");
+  if (!method.empty()) s << ", " << method;
   if (!message.empty()) s << " (" << message << ")";
   return s.str();
 }

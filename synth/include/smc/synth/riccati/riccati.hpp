@@ -1,6 +1,9 @@
 #pragma once
 // Algebraic Riccati equations: discrete (DARE) and continuous (CARE), by the generalised
-// Schur (ordered QZ) method on the extended pencil, as SLICOT SB02OD does.
+// Schur (ordered QZ) method on the extended pencil, as SLICOT SB02OD does; for the DARE
+// with a well-conditioned R, first by structure-preserving doubling (SDA, Chu, Fan, Lin &
+// Wang 2004), which is several times cheaper, with SB02OD as the fallback whenever the
+// doubling answer fails any check (RiccatiMethod::Automatic).
 //
 // DARE (Lancaster & Rodman 1995; Arnold & Laub, Proc. IEEE 72, 1984):
 //   X = AᵀXA − (AᵀXB + S)(R + BᵀXB)⁻¹(BᵀXA + Sᵀ) + Q,   K = (R + BᵀXB)⁻¹(BᵀXA + Sᵀ),
@@ -47,7 +50,36 @@ constexpr std::string_view to_string(RiccatiStatus s) {
 /// Solved is the only status whose X may be used.
 constexpr bool is_usable(RiccatiStatus s) { return s == RiccatiStatus::Solved; }
 
+/// Which algorithm computes X. Every answer goes through the same checks (residual,
+/// Newton refinement, closed-loop eigenvalues) whichever method produced it.
+enum class RiccatiMethod {
+  Automatic,  ///< DARE: doubling when R is well conditioned, SB02OD if doubling fails a
+              ///< check; CARE: SB02OD
+  Schur,      ///< SB02OD only (extended pencil, ordered QZ)
+  Doubling,   ///< DARE only: doubling, no fallback (a failure is reported as such)
+};
+
+constexpr std::string_view to_string(RiccatiMethod m) {
+  switch (m) {
+    case RiccatiMethod::Automatic: return "auto";
+    case RiccatiMethod::Schur: return "schur";
+    case RiccatiMethod::Doubling: return "doubling";
+  }
+  return "unknown";
+}
+
 struct RiccatiOptions {
+  RiccatiMethod method = RiccatiMethod::Automatic;
+  /// Doubling: at most this many steps (each squares the convergence factor); ≥ 1.
+  int max_doubling_steps = 60;
+  /// Doubling is tried only when the reciprocal condition of R (1-norm, LU) exceeds this
+  /// (it eliminates S with R⁻¹ and forms G = BR⁻¹Bᵀ); in (0, 1).
+  double doubling_min_rcond_r = 1e-8;
+  /// Automatic: a doubling answer whose closed loop has max |λ(A − BK)| above this is
+  /// handed to SB02OD instead (near the unit circle the doubling error grows like
+  /// 1/(1 − ρ²) while the residual stays small; DAREX 2.1 at r = 1e8 has ρ ≈ 1 − 1e-4).
+  /// Not applied with RiccatiMethod::Doubling. In (0, 1].
+  double doubling_max_spectral_radius = 0.999;
   /// Symplectic (Hamiltonian) balancing of the state coordinates before QZ: x = D x̃ with D
   /// diagonal, powers of 2, chosen to equalise the row and column norms of the pencil's
   /// blocks (Benner, SIAM J. Sci. Comput. 22, 2000). SB02OD (Release 5.0) additionally
@@ -80,16 +112,29 @@ struct RiccatiResult {
   Eigen::MatrixXd K;                         ///< optimal gain, m×n (u = −K x)
   Eigen::VectorXcd closed_loop_eigs;         ///< eig(A − B K)
   double residual = 0.0;                     ///< ‖Riccati(X)‖_F / max(1, ‖X‖_F), after refinement
-  double rcond = 0.0;                        ///< reciprocal condition estimate of U11 (SB02OD RCOND)
+  /// Reciprocal condition of U11, [U11; U21] an orthonormal basis of the stable deflating
+  /// subspace: SB02OD's 1-norm estimate RCOND (of its internally scaled problem); when
+  /// doubling answered, the exact 2-norm value √((1 + λ_min(X)²)/(1 + λ_max(X)²)),
+  /// λ the eigenvalues of X in absolute value (the basis [I; X](I + X²)^(-1/2)).
+  double rcond = 0.0;
   int newton_steps = 0;                      ///< refinement steps kept
   bool discrete_time = true;                 ///< DARE (true) or CARE (false)
   double residual_unrefined = 0.0;           ///< relative residual of the Schur-method X
   double asymmetry = 0.0;                    ///< ‖X − Xᵀ‖_F / ‖X‖_F before symmetrisation
   double pencil_rcond = 0.0;                 ///< rcond of the compression's triangular factor
-                                             ///< (SB02OD DWORK(2); small when R ≈ singular)
+                                             ///< (SB02OD DWORK(2); small when R ≈ singular);
+                                             ///< when doubling answered, rcond of R (1-norm)
   Eigen::VectorXcd pencil_eigs;              ///< the 2n generalised eigenvalues (stable first);
-                                             ///< infinite ones as (inf, 0)
-  int slicot_info = 0;                       ///< SB02OD INFO (0 = success)
+                                             ///< infinite ones as (inf, 0); when doubling
+                                             ///< answered, λ(A − BK) and their reciprocals
+                                             ///< (the symplectic pairing λ ↔ 1/λ)
+  int slicot_info = 0;                       ///< SB02OD INFO (0 = success; 0 when doubling answered)
+  /// The algorithm whose X was returned (or that reported the failure): "doubling" or "schur".
+  std::string method;
+  int doubling_steps = 0;                    ///< doubling iterations run (0 if not tried)
+  /// Why doubling was not used or was abandoned for SB02OD (empty when doubling answered
+  /// or was not applicable by the options / equation).
+  std::string doubling_fallback_reason;
   /// max |λ(A − BK)| for the DARE, max Re λ(A − BK) for the CARE (NaN if not computed).
   double closed_loop_margin() const;
   std::string summary() const;               ///< one line: status, residual, rcond, max |λ| or max Re λ
