@@ -19,7 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "smc/runtime/discrete_smc.hpp"
 #include "smc/runtime/pid.hpp"
+#include "smc/runtime/scheduled_proportional.hpp"
 #include "smc/runtime/smc_runtime.h"
 
 // ------------------------------------------------------------------ allocation guard
@@ -619,6 +621,39 @@ TEST(RuntimeAllocationGuard, SetupAndTenThousandStepsAllocateNothing) {
   pid.reset();
   smc_delay_smc_reset(&c_smc);
   smc_pid_reset(&c_pid);
+  g_count_allocations = false;
+  EXPECT_TRUE(ok);
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+TEST(RuntimeAllocation, Seed001ControllersNeverAllocate) {
+  rt::DiscreteSmcGains g;
+  g.c1 = 4500.0;
+  g.c2 = 315.0;
+  g.ts = 1e-3;
+  g.g = 5.2;
+  g.f_x2 = -7.8e4;
+  g.f_0 = -3.5;
+  g.beta = 1.25;
+  g.sigma = 0.05;
+  g.epsilon = 0.01;
+  g.u_max = 300.0;
+  g.phi_initial = 1.0;
+  rt::DiscreteSmc smc;
+  rt::ScheduledProportional spc;
+  double sum = 0.0;
+  g_allocations = 0;
+  g_count_allocations = true;
+  const bool ok = smc.setup(g) == rt::DiscreteSmcStatus::ok &&
+                  spc.setup(rt::ScheduledProportionalGains{6980.0, 42800.0, 5e-4, 300.0}) ==
+                      rt::ScheduledProportionalStatus::ok;
+  for (int k = 0; k < 10000; ++k) {
+    const double y = (k % 1000 == 999) ? kNaN : 1e-6 * k;
+    sum += smc.step({y, 0.0, 0.0}, {1e-3, 0.0, 0.0}, {1e-3, 0.0, 0.0}) + spc.step(y, 1e-3);
+  }
+  smc.reset();
+  spc.reset();
   g_count_allocations = false;
   EXPECT_TRUE(ok);
   EXPECT_TRUE(std::isfinite(sum));
