@@ -68,6 +68,38 @@ double Signal::value(double t) const {
   return v;
 }
 
+double Signal::slope(double t) const {
+  double v = initial_value;
+  double slope = 0.0;
+  for (const auto& m : moves) {
+    if (t < m.time) break;
+    if (m.duration <= 0.0 || t >= m.time + m.duration) {
+      v = m.target;
+    } else {
+      slope = (m.target - v) / m.duration;
+      break;
+    }
+  }
+  for (const auto& sn : sines) {
+    if (t >= sn.start_time && t < sn.end_time) {
+      const double w = kTwoPi * sn.frequency;
+      slope += sn.amplitude * w * std::cos(w * (t - sn.start_time) + sn.phase);
+    }
+  }
+  return slope;
+}
+
+double Signal::curvature(double t) const {
+  double c = 0.0;
+  for (const auto& sn : sines) {
+    if (t >= sn.start_time && t < sn.end_time) {
+      const double w = kTwoPi * sn.frequency;
+      c -= sn.amplitude * w * w * std::sin(w * (t - sn.start_time) + sn.phase);
+    }
+  }
+  return c;
+}
+
 double Signal::next_breakpoint(double t) const {
   double next = std::numeric_limits<double>::infinity();
   const auto consider = [&](double c) {

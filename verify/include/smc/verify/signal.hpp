@@ -44,6 +44,11 @@ struct Signal {
   double value(double t) const;
   /// Base value before any sinusoid.
   double base_value(double t) const;
+  /// dvalue/dt at t (right derivative at ramp ends; steps contribute nothing: their
+  /// impulses are not represented).
+  double slope(double t) const;
+  /// d²value/dt² at t away from breakpoints (the piecewise-linear base contributes 0).
+  double curvature(double t) const;
   /// Smallest time > t at which the signal or its slope may jump (step times, ramp ends,
   /// sine start/end); +inf if none. The closed loop integrates up to these exactly.
   double next_breakpoint(double t) const;
