@@ -8,10 +8,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <new>
 #include <type_traits>
 
 #include "smc/runtime/delay_smc.hpp"
+#include "smc/runtime/discrete_smc.hpp"
 #include "smc/runtime/numeric.hpp"
 #include "smc/runtime/pid.hpp"
 #include "smc/runtime/version.hpp"
@@ -62,6 +64,25 @@ static_assert(SMC_DELAY_SMC_INVALID_SAMPLE_PERIOD ==
 static_assert(SMC_DELAY_SMC_INVALID_INITIAL_STATE ==
                   static_cast<int>(rt::DelaySmcStatus::invalid_initial_state), "");
 
+static_assert(sizeof(double) + sizeof(rt::DiscreteSmc) <= sizeof(smc_discrete_smc),
+              "SMC_DISCRETE_SMC_STORAGE_DOUBLES is too small for smc::runtime::DiscreteSmc");
+static_assert(alignof(rt::DiscreteSmc) <= alignof(double) &&
+                  std::is_trivially_destructible<rt::DiscreteSmc>::value, "");
+static_assert(SMC_DISCRETE_SMC_OK == static_cast<int>(rt::DiscreteSmcStatus::ok), "");
+static_assert(SMC_DISCRETE_SMC_NOT_SET_UP == static_cast<int>(rt::DiscreteSmcStatus::not_set_up), "");
+static_assert(SMC_DISCRETE_SMC_INVALID_SURFACE == static_cast<int>(rt::DiscreteSmcStatus::invalid_surface), "");
+static_assert(SMC_DISCRETE_SMC_INVALID_SAMPLE_PERIOD ==
+                  static_cast<int>(rt::DiscreteSmcStatus::invalid_sample_period), "");
+static_assert(SMC_DISCRETE_SMC_INVALID_INPUT_GAIN == static_cast<int>(rt::DiscreteSmcStatus::invalid_input_gain), "");
+static_assert(SMC_DISCRETE_SMC_INVALID_DRIFT == static_cast<int>(rt::DiscreteSmcStatus::invalid_drift), "");
+static_assert(SMC_DISCRETE_SMC_INVALID_BETA == static_cast<int>(rt::DiscreteSmcStatus::invalid_beta), "");
+static_assert(SMC_DISCRETE_SMC_INVALID_SIGMA == static_cast<int>(rt::DiscreteSmcStatus::invalid_sigma), "");
+static_assert(SMC_DISCRETE_SMC_INVALID_EPSILON == static_cast<int>(rt::DiscreteSmcStatus::invalid_epsilon), "");
+static_assert(SMC_DISCRETE_SMC_INVALID_GAMMA == static_cast<int>(rt::DiscreteSmcStatus::invalid_gamma), "");
+static_assert(SMC_DISCRETE_SMC_INVALID_OUTPUT_LIMIT ==
+                  static_cast<int>(rt::DiscreteSmcStatus::invalid_output_limit), "");
+static_assert(SMC_DISCRETE_SMC_INVALID_INITIAL_LAYER ==
+                  static_cast<int>(rt::DiscreteSmcStatus::invalid_initial_layer), "");
 static_assert(SMC_PID_OK == static_cast<int>(rt::PidStatus::ok), "");
 static_assert(SMC_PID_NOT_SET_UP == static_cast<int>(rt::PidStatus::not_set_up), "");
 static_assert(SMC_PID_INVALID_PROPORTIONAL_GAIN ==
@@ -85,6 +106,7 @@ static_assert(SMC_PID_INVALID_INITIAL_INTEGRAL ==
 
 constexpr std::uint64_t kDelaySmcMarker = 0x534d4344454c4159ULL;  // "SMCDELAY"
 constexpr std::uint64_t kPidMarker = 0x534d435049444354ULL;       // "SMCPIDCT"
+constexpr std::uint64_t kDiscreteSmcMarker = 0x534d434453534d43ULL;  // "SMCDSSMC"
 
 bool has_marker(const double* storage, std::uint64_t marker) {
   std::uint64_t word = 0;
@@ -133,6 +155,26 @@ rt::DelaySmcGains to_cpp(const smc_delay_smc_gains& g) {
   out.u_max = g.u_max;
   out.ts = g.ts;
   out.x_hat_initial = g.x_hat_initial;
+  return out;
+}
+
+rt::DiscreteSmcGains to_cpp(const smc_discrete_smc_gains& g) {
+  rt::DiscreteSmcGains out;
+  out.c1 = g.c1;
+  out.c2 = g.c2;
+  out.ts = g.ts;
+  out.g = g.g;
+  out.f_x3 = g.f_x3;
+  out.f_x2 = g.f_x2;
+  out.f_x2x3 = g.f_x2x3;
+  out.f_x2x2 = g.f_x2x2;
+  out.f_0 = g.f_0;
+  out.beta = g.beta;
+  out.sigma = g.sigma;
+  out.epsilon = g.epsilon;
+  out.gamma = g.gamma;
+  out.u_max = g.u_max;
+  out.phi_initial = g.phi_initial;
   return out;
 }
 
@@ -251,6 +293,60 @@ const char* smc_pid_status_string(int status) {
     return "null_argument";
   }
   return rt::to_string(static_cast<rt::PidStatus>(status));
+}
+
+// ------------------------------------------------------------------------- discrete SMC
+
+int smc_discrete_smc_setup(smc_discrete_smc* controller, const smc_discrete_smc_gains* gains) {
+  if (controller == nullptr) {
+    return SMC_DISCRETE_SMC_NULL_ARGUMENT;
+  }
+  rt::DiscreteSmc* c = construct<rt::DiscreteSmc>(controller, kDiscreteSmcMarker);
+  if (gains == nullptr) {
+    return SMC_DISCRETE_SMC_NULL_ARGUMENT;
+  }
+  return static_cast<int>(c->setup(to_cpp(*gains)));
+}
+
+double smc_discrete_smc_step(smc_discrete_smc* controller, const double* x, const double* xd,
+                             const double* xd_next) {
+  rt::DiscreteSmc* c = object<rt::DiscreteSmc>(controller, kDiscreteSmcMarker);
+  if (c == nullptr) {
+    return 0.0;
+  }
+  if (x == nullptr || xd == nullptr || xd_next == nullptr) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return c->step({nan, nan, nan}, {nan, nan, nan}, {nan, nan, nan});  // a hold sample: 0 + fault
+  }
+  return c->step({x[0], x[1], x[2]}, {xd[0], xd[1], xd[2]}, {xd_next[0], xd_next[1], xd_next[2]});
+}
+
+void smc_discrete_smc_reset(smc_discrete_smc* controller) {
+  if (rt::DiscreteSmc* c = object<rt::DiscreteSmc>(controller, kDiscreteSmcMarker)) {
+    c->reset();
+  }
+}
+
+int smc_discrete_smc_fault(const smc_discrete_smc* controller) {
+  const rt::DiscreteSmc* c = object<rt::DiscreteSmc>(controller, kDiscreteSmcMarker);
+  return c == nullptr || c->fault() ? 1 : 0;
+}
+
+double smc_discrete_smc_surface(const smc_discrete_smc* controller) {
+  const rt::DiscreteSmc* c = object<rt::DiscreteSmc>(controller, kDiscreteSmcMarker);
+  return c == nullptr ? 0.0 : c->surface_value();
+}
+
+double smc_discrete_smc_layer_width(const smc_discrete_smc* controller) {
+  const rt::DiscreteSmc* c = object<rt::DiscreteSmc>(controller, kDiscreteSmcMarker);
+  return c == nullptr ? 0.0 : c->layer_width();
+}
+
+const char* smc_discrete_smc_status_string(int status) {
+  if (status == SMC_DISCRETE_SMC_NULL_ARGUMENT) {
+    return "null_argument";
+  }
+  return rt::to_string(static_cast<rt::DiscreteSmcStatus>(status));
 }
 
 }  // extern "C"

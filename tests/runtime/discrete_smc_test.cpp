@@ -11,6 +11,7 @@
 
 #include "smc/runtime/discrete_smc.hpp"
 #include "smc/runtime/scheduled_proportional.hpp"
+#include "smc/runtime/smc_runtime.h"
 
 namespace {
 
@@ -237,6 +238,42 @@ TEST(ScheduledProportional, PapersGainScheduleAndSaturation) {
   ScheduledProportional unset;
   EXPECT_EQ(unset.step(0.0, 1.0), 0.0);
   EXPECT_TRUE(unset.fault());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(DiscreteSmcCApi, MatchesTheCppControllerAndIsNullSafe) {
+  const DiscreteSmcGains g = eha_like();
+  const smc_discrete_smc_gains cg = {g.c1,  g.c2,     g.ts,     g.g,       g.f_x3,  g.f_x2,  g.f_x2x3,     g.f_x2x2,
+                                     g.f_0, g.beta,   g.sigma,  g.epsilon, g.gamma, g.u_max, g.phi_initial};
+  smc_discrete_smc handle{};
+  ASSERT_EQ(smc_discrete_smc_setup(&handle, &cg), SMC_DISCRETE_SMC_OK);
+  DiscreteSmc cpp;
+  ASSERT_EQ(cpp.setup(g), DiscreteSmcStatus::ok);
+  for (int k = 0; k < 100; ++k) {
+    const double x[3] = {1e-5 * k, 1e-3, 0.1}, xd[3] = {1e-3, 0.0, 0.0}, xn[3] = {1e-3, 0.0, 0.0};
+    const double u_c = smc_discrete_smc_step(&handle, x, xd, xn);
+    const double u_cpp = cpp.step({x[0], x[1], x[2]}, {xd[0], xd[1], xd[2]}, {xn[0], xn[1], xn[2]});
+    ASSERT_EQ(u_c, u_cpp);
+  }
+  EXPECT_EQ(smc_discrete_smc_surface(&handle), cpp.surface_value());
+  EXPECT_EQ(smc_discrete_smc_layer_width(&handle), cpp.layer_width());
+  EXPECT_EQ(smc_discrete_smc_fault(&handle), 0);
+  EXPECT_EQ(smc_discrete_smc_step(&handle, nullptr, nullptr, nullptr), 0.0);
+  EXPECT_EQ(smc_discrete_smc_fault(&handle), 1);
+  smc_discrete_smc_reset(&handle);
+  EXPECT_EQ(smc_discrete_smc_fault(&handle), 0);
+  smc_discrete_smc never{};
+  EXPECT_EQ(smc_discrete_smc_step(&never, nullptr, nullptr, nullptr), 0.0);
+  EXPECT_EQ(smc_discrete_smc_fault(&never), 1);
+  EXPECT_EQ(smc_discrete_smc_setup(nullptr, &cg), SMC_DISCRETE_SMC_NULL_ARGUMENT);
+  EXPECT_STREQ(smc_discrete_smc_status_string(SMC_DISCRETE_SMC_INVALID_BETA), "invalid_beta");
+  EXPECT_STREQ(smc_discrete_smc_status_string(SMC_DISCRETE_SMC_NULL_ARGUMENT), "null_argument");
+  smc_discrete_smc_gains bad = cg;
+  bad.beta = 2.0;
+  EXPECT_EQ(smc_discrete_smc_setup(&handle, &bad), SMC_DISCRETE_SMC_INVALID_BETA);
 }
 
 }  // namespace

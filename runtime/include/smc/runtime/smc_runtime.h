@@ -56,7 +56,8 @@ int smc_is_finite(double x);
  * step and reports a fault. A NULL pointer is accepted everywhere (setup returns
  * *_NULL_ARGUMENT, step returns 0, fault returns 1).
  * The semantics are those of the C++ classes smc::runtime::DelaySmc and
- * smc::runtime::Pid (smc/runtime/delay_smc.hpp, smc/runtime/pid.hpp).
+ * smc::runtime::Pid, smc::runtime::DiscreteSmc (smc/runtime/delay_smc.hpp, smc/runtime/pid.hpp,
+ * smc/runtime/discrete_smc.hpp).
  * ------------------------------------------------------------------------------- */
 
 /* Delay-compensating sliding-mode controller (spray-boom valve, seed 000):
@@ -164,6 +165,64 @@ int smc_pid_fault(const smc_pid* controller);
 /* Integrator state for the next sample; 0 for a NULL or never set-up controller. */
 double smc_pid_integral(const smc_pid* controller);
 const char* smc_pid_status_string(int status);
+
+/* Misawa's discrete sliding-mode controller of seed 001 (smc/runtime/discrete_smc.hpp):
+ *   S = c1 (xd1 - x1) + c2 (xd2 - x2) + (xd3 - x3)
+ *   p = [S + C (xd(k+1) - xd(k)) - ts C f(x)] / g
+ *   u = a p + [b |p| + beta K / |g|] sat(S / phi) sign(g),  clipped to +-u_max
+ * with an adaptive layer phi that is invariant for gamma = 1. States and references are
+ * 3-vectors (position, velocity, acceleration). A non-finite input gives 0 and the fault. */
+#define SMC_DISCRETE_SMC_STORAGE_DOUBLES 28
+
+typedef struct smc_discrete_smc_gains {
+  double c1;          /* > 0 */
+  double c2;          /* > 0 */
+  double ts;          /* sample period [s], > 0 */
+  double g;           /* nominal input gain of S, != 0 */
+  double f_x3;        /* nominal drift f3 = f_x3 x3 + f_x2 x2 */
+  double f_x2;        /*   + (f_x2x3 x2 x3 + f_x2x2 x2^2 + f_0) sign(x2) */
+  double f_x2x3;
+  double f_x2x2;
+  double f_0;
+  double beta;        /* 1 <= beta < sqrt(3) */
+  double sigma;       /* >= 0 */
+  double epsilon;     /* > 0 */
+  double gamma;       /* in (0, 1] */
+  double u_max;       /* > 0 */
+  double phi_initial; /* > 0 */
+} smc_discrete_smc_gains;
+
+typedef struct smc_discrete_smc {
+  double storage_[SMC_DISCRETE_SMC_STORAGE_DOUBLES]; /* opaque */
+} smc_discrete_smc;
+
+/* Status codes of smc_discrete_smc_setup (the values of smc::runtime::DiscreteSmcStatus). */
+enum {
+  SMC_DISCRETE_SMC_NULL_ARGUMENT = -1,
+  SMC_DISCRETE_SMC_OK = 0,
+  SMC_DISCRETE_SMC_NOT_SET_UP = 1,
+  SMC_DISCRETE_SMC_INVALID_SURFACE = 2,
+  SMC_DISCRETE_SMC_INVALID_SAMPLE_PERIOD = 3,
+  SMC_DISCRETE_SMC_INVALID_INPUT_GAIN = 4,
+  SMC_DISCRETE_SMC_INVALID_DRIFT = 5,
+  SMC_DISCRETE_SMC_INVALID_BETA = 6,
+  SMC_DISCRETE_SMC_INVALID_SIGMA = 7,
+  SMC_DISCRETE_SMC_INVALID_EPSILON = 8,
+  SMC_DISCRETE_SMC_INVALID_GAMMA = 9,
+  SMC_DISCRETE_SMC_INVALID_OUTPUT_LIMIT = 10,
+  SMC_DISCRETE_SMC_INVALID_INITIAL_LAYER = 11
+};
+
+int smc_discrete_smc_setup(smc_discrete_smc* controller, const smc_discrete_smc_gains* gains);
+/* x, xd, xd_next: arrays of 3 (NULL gives 0 and the fault). */
+double smc_discrete_smc_step(smc_discrete_smc* controller, const double* x, const double* xd,
+                             const double* xd_next);
+void smc_discrete_smc_reset(smc_discrete_smc* controller);
+int smc_discrete_smc_fault(const smc_discrete_smc* controller);
+/* S of the last valid sample and the layer width for the next one; 0 if not set up. */
+double smc_discrete_smc_surface(const smc_discrete_smc* controller);
+double smc_discrete_smc_layer_width(const smc_discrete_smc* controller);
+const char* smc_discrete_smc_status_string(int status);
 
 #ifdef __cplusplus
 } /* extern "C" */
