@@ -30,31 +30,15 @@ using smc::cli_test::run_synth;
 const std::string kExample = std::string(SMCSYNTH_SOURCE_DIR) + "/examples/spray_boom.toml";
 
 std::string write_design(const std::string& dir, const std::string& name, const std::string& text) {
-  const std::string path = dir + "/" + name;
-  std::ofstream(path) << text;
-  return path;
+  return smc::cli_test::write_text(dir, name, text);
 }
 
 /// The example with `from` replaced by `to` (each must occur).
 std::string example_with(const std::vector<std::pair<std::string, std::string>>& edits) {
-  std::string text = read_text(kExample);
-  for (const auto& [from, to] : edits) {
-    const auto p = text.find(from);
-    EXPECT_NE(p, std::string::npos) << from;
-    if (p != std::string::npos) text.replace(p, from.size(), to);
-  }
-  return text;
+  return smc::cli_test::text_with(kExample, edits);
 }
 
-int shell(const std::string& cmd, std::string* out = nullptr) {
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (p == nullptr) return -1;
-  char buf[512];
-  std::string text;
-  while (std::fgets(buf, sizeof buf, p) != nullptr) text += buf;
-  if (out) *out = text;
-  return ::pclose(p);
-}
+using smc::cli_test::shell;
 
 class SprayBoomDesign : public ::testing::Test {
  protected:

@@ -10,12 +10,14 @@
 #include <gtest/gtest.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #ifndef SMCSYNTH_SYNTH_EXE
@@ -135,6 +137,35 @@ inline std::string read_text(const std::string& path) {
   std::ostringstream s;
   s << f.rdbuf();
   return s.str();
+}
+
+/// Writes `text` to dir/name and returns the path.
+inline std::string write_text(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+/// The file's text with each `from` replaced by `to` (each must occur: a test failure otherwise).
+inline std::string text_with(const std::string& path, const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::string text = read_text(path);
+  for (const auto& [from, to] : edits) {
+    const auto p = text.find(from);
+    EXPECT_NE(p, std::string::npos) << from;
+    if (p != std::string::npos) text.replace(p, from.size(), to);
+  }
+  return text;
+}
+
+/// Runs a shell command, stdout and stderr together into *out; returns the wait status.
+inline int shell(const std::string& cmd, std::string* out = nullptr) {
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr) return -1;
+  char buf[512];
+  std::string text;
+  while (std::fgets(buf, sizeof buf, p) != nullptr) text += buf;
+  if (out) *out = text;
+  return ::pclose(p);
 }
 
 }  // namespace smc::cli_test

@@ -124,26 +124,22 @@ void EhaP2Plant::derivative(double, const Eigen::VectorXd& x, const Eigen::Vecto
                             Eigen::Ref<Eigen::VectorXd> dxdt) const {
   const Eigen::Vector3d xs(x(0), x(1), x(2));
   dxdt = model_->derivative(xs, u(0), mode_);
-  if (mode_ != models::EhaMotionMode::stuck) dxdt(1) += d;
+  // d [m/s³] as a load-pressure rate (M/A) d: while sliding, d/dt v̇ gains exactly d, as in P1.
+  dxdt(2) += parameters_.mass / parameters_.piston_area * d;
 }
 
-void EhaP2Plant::output(double, const Eigen::VectorXd& x, const Eigen::VectorXd&, double d, const PastStates&,
+void EhaP2Plant::output(double, const Eigen::VectorXd& x, const Eigen::VectorXd&, double, const PastStates&,
                         Eigen::Ref<Eigen::VectorXd> y) const {
   const Eigen::Vector3d xs(x(0), x(1), x(2));
   y(0) = x(0);
   y(1) = mode_ == models::EhaMotionMode::stuck ? 0.0 : x(1);
-  y(2) = model_->acceleration(xs, mode_) + (mode_ == models::EhaMotionMode::stuck ? 0.0 : d);
+  y(2) = model_->acceleration(xs, mode_);
 }
 
-void EhaP2Plant::event_functions(double, const Eigen::VectorXd& x, const Eigen::VectorXd&, double d,
+void EhaP2Plant::event_functions(double, const Eigen::VectorXd& x, const Eigen::VectorXd&, double,
                                  const PastStates&, Eigen::Ref<Eigen::VectorXd> values) const {
   const Eigen::Vector3d xs(x(0), x(1), x(2));
-  double e = model_->mode_exit_function(xs, mode_);
-  if (mode_ == models::EhaMotionMode::stuck) {
-    // The disturbance force M d acts with the hydraulic force on a stuck mass.
-    e = model_->static_friction() - std::abs(model_->applied_force(xs) + parameters_.mass * d);
-  }
-  values(0) = e;
+  values(0) = model_->mode_exit_function(xs, mode_);
 }
 
 void EhaP2Plant::on_event(const PlantEvent& event, Eigen::VectorXd& x, const Eigen::VectorXd&, double) {

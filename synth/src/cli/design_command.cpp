@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,6 +12,7 @@
 #include "smc/synth/emit/atomic_file.hpp"
 #include "smc/synth/emit/gain_set.hpp"
 #include "smc/synth/emit/report.hpp"
+#include "smc/synth/recipes/eha.hpp"
 #include "smc/synth/recipes/spray_boom.hpp"
 
 namespace smc::synth::cli {
@@ -18,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void print_outcome(std::ostream& out, const recipes::SprayBoomOutcome& o) {
+void print_outcome(std::ostream& out, const recipes::RecipeOutcome& o) {
   out << "certificates:\n";
   for (const auto& c : o.report.certificates) {
     out << "  [" << (c.holds ? "holds" : "FAILS") << "] " << c.name << " (" << c.method << "), margin "
@@ -40,7 +42,7 @@ void print_outcome(std::ostream& out, const recipes::SprayBoomOutcome& o) {
 
 CLI::App* add_design_command(CLI::App& app, DesignArgs& args) {
   CLI::App* cmd = app.add_subcommand("design", "Design file -> certified, verified gain set (gains.h, gains.json, reports)");
-  cmd->add_option("file", args.file, "design file (TOML), e.g. examples/spray_boom.toml")->required()->type_name("FILE");
+  cmd->add_option("file", args.file, "design file (TOML), e.g. examples/spray_boom.toml or examples/eha.toml")->required()->type_name("FILE");
   cmd->add_option("-o,--out", args.out_dir, "output directory (created)")->required()->type_name("DIR");
   cmd->add_flag("--quiet", args.quiet, "print only the verdict line");
   cmd->footer("Writes DIR/report.json, report.md, report.html always, and DIR/gains.h, gains.json only if\n"
@@ -68,7 +70,12 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args) {
 }
 
 int run_design(const DesignArgs& args) {
-  const auto spec = recipes::read_spray_boom_design(args.file);
+  // Read (and validate) the whole design before touching the output directory.
+  const std::string recipe = recipes::design_file_recipe(args.file);
+  std::optional<recipes::SprayBoomDesignSpec> spray;
+  std::optional<recipes::EhaDesignSpec> eha;
+  if (recipe == "eha") eha = recipes::read_eha_design(args.file);
+  else spray = recipes::read_spray_boom_design(args.file);
   std::error_code ec;
   fs::create_directories(args.out_dir, ec);
   if (ec || !fs::is_directory(args.out_dir)) {
@@ -80,7 +87,7 @@ int run_design(const DesignArgs& args) {
     fs::remove(dir / f, ec);
     if (ec) throw std::invalid_argument("--out: cannot remove the old " + (dir / f).string() + ": " + ec.message());
   }
-  const auto outcome = recipes::design_spray_boom(spec);
+  const auto outcome = eha ? recipes::design_eha(*eha) : recipes::design_spray_boom(*spray);
   const auto files = emit::write_report_files(outcome.report, dir);
   if (outcome.pass) {
     // Both or neither: gains.json first, removed again if gains.h cannot be written.
@@ -102,14 +109,28 @@ int run_design(const DesignArgs& args) {
 int run_verify(const VerifyArgs& args) {
   const emit::GainSet gains = emit::load_gains_file(args.gains);  // schema + hashes, throws invalid_argument
   const std::string design = args.design.empty() ? gains.provenance.design_file : args.design;
-  const auto spec = recipes::read_spray_boom_design(design);
-  const auto outcome = recipes::verify_spray_boom(spec, gains);
+  const std::string recipe = recipes::design_file_recipe(design);
+  if (recipe != gains.recipe) {
+    throw std::invalid_argument("--design: " + design + " is a " + recipe + " design, the gain file is of recipe " +
+                                gains.recipe);
+  }
+  std::string design_sha256;
+  recipes::RecipeOutcome outcome;
+  if (recipe == "eha") {
+    const auto spec = recipes::read_eha_design(design);
+    design_sha256 = spec.design_sha256;
+    outcome = recipes::verify_eha(spec, gains);
+  } else {
+    const auto spec = recipes::read_spray_boom_design(design);
+    design_sha256 = spec.design_sha256;
+    outcome = recipes::verify_spray_boom(spec, gains);
+  }
   print_outcome(std::cout, outcome);
   bool ok = outcome.pass;
-  if (spec.design_sha256 != gains.provenance.design_sha256) {
+  if (design_sha256 != gains.provenance.design_sha256) {
     // Checked against another design on purpose (--design), or the design changed since.
     std::cout << (args.design.empty() ? "FAIL: " : "note: ") << "the design file " << design
-              << " is not the one the gains were made from (sha256 " << spec.design_sha256 << " vs "
+              << " is not the one the gains were made from (sha256 " << design_sha256 << " vs "
               << gains.provenance.design_sha256 << ")\n";
     if (args.design.empty()) ok = false;
   }
@@ -119,12 +140,18 @@ int run_verify(const VerifyArgs& args) {
 }
 
 int run_simulate(const SimulateArgs& args) {
-  const auto spec = recipes::read_spray_boom_design(args.file);
-  const std::string scenario = args.scenario.empty() ? spec.scenarios.front().name : args.scenario;
+  const std::string recipe = recipes::design_file_recipe(args.file);
+  const std::string controller = recipe == "eha" ? "discrete_smc" : "delay_smc";
+  std::optional<recipes::SprayBoomDesignSpec> spray;
+  std::optional<recipes::EhaDesignSpec> eha;
+  if (recipe == "eha") eha = recipes::read_eha_design(args.file);
+  else spray = recipes::read_spray_boom_design(args.file);
+  const std::string scenario =
+      !args.scenario.empty() ? args.scenario : eha ? eha->scenarios.front().name : spray->scenarios.front().name;
   bool certified = true;
   emit::GainSet gains;
   if (args.gains.empty()) {
-    const auto chosen = recipes::choose_spray_boom_gains(spec);
+    const auto chosen = eha ? recipes::choose_eha_gains(*eha) : recipes::choose_spray_boom_gains(*spray);
     gains = chosen.gains;
     certified = chosen.pass;
     if (!certified) {
@@ -132,12 +159,13 @@ int run_simulate(const SimulateArgs& args) {
     }
   } else {
     gains = emit::load_gains_file(args.gains);
-    if (gains.controller != "delay_smc" || gains.recipe != "spray_boom") {
+    if (gains.controller != controller || gains.recipe != recipe) {
       throw std::invalid_argument("--gains: " + args.gains + " is a " + gains.controller + " gain set of recipe " +
-                                  gains.recipe + ", expected delay_smc / spray_boom");
+                                  gains.recipe + ", expected " + controller + " / " + recipe);
     }
   }
-  const auto result = recipes::simulate_spray_boom(spec, gains, scenario);
+  const auto result =
+      eha ? recipes::simulate_eha(*eha, gains, scenario) : recipes::simulate_spray_boom(*spray, gains, scenario);
   std::ostringstream csv;
   result.series.write_csv(csv);
   if (args.csv.empty()) {

@@ -407,14 +407,6 @@ SprayBoomOutcome run(const SprayBoomDesignSpec& spec, const std::optional<emit::
 
 }  // namespace
 
-std::string SprayBoomOutcome::summary() const {
-  std::ostringstream os;
-  os << (pass ? "pass" : "fail") << ": " << report.certificates.size() << " certificates, " << report.scenarios.size()
-     << " scenarios";
-  if (!failures.empty()) os << "; first failure: " << failures.front();
-  return os.str();
-}
-
 SprayBoomOutcome design_spray_boom(const SprayBoomDesignSpec& spec) { return run(spec, std::nullopt, true); }
 
 SprayBoomOutcome choose_spray_boom_gains(const SprayBoomDesignSpec& spec) { return run(spec, std::nullopt, false); }

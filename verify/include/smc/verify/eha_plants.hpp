@@ -10,9 +10,9 @@
 //                (x, v, P_L), modes stuck / sliding±, switched at the model's exit function
 //                (event e0); v is set to exactly 0 when the mass sticks.
 //
-// Input u = pump speed [rad/s]. The scenario disturbance d(t) enters the highest state
-// equation: P1 ẋ3 += d [m/s³] (the w3 of the paper's Case III), P2 v̇ += d [m/s²] (a force
-// d·M on the sliding mass; it does not move a stuck mass unless |A P_L + M d| exceeds a3).
+// Input u = pump speed [rad/s]. The scenario disturbance d(t) [m/s³] is the w3 of the
+// paper's Case III: P1 ẋ3 += d; P2 Ṗ_L += (M/A) d, which adds exactly d to d/dt v̇ while
+// sliding (and builds pressure against static friction while stuck).
 // Outputs (what the SMC measures): position [m], velocity [m/s], acceleration [m/s²]; for
 // P2 the acceleration is the mode's v̇ (0 while stuck).
 //

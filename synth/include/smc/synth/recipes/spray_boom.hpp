@@ -28,6 +28,7 @@
 #include "smc/synth/delay/delay_lmi.hpp"
 #include "smc/synth/emit/gain_set.hpp"
 #include "smc/synth/emit/report.hpp"
+#include "smc/synth/recipes/outcome.hpp"
 #include "smc/verify/closed_loop.hpp"
 #include "smc/verify/requirement.hpp"
 
@@ -78,13 +79,7 @@ struct SprayBoomDesignSpec {
 /// …") for any usage error, including unknown keys (with a suggestion).
 SprayBoomDesignSpec read_spray_boom_design(const std::string& path);
 
-struct SprayBoomOutcome {
-  bool pass = false;
-  std::vector<std::string> failures;  ///< one line each
-  emit::GainSet gains;                ///< filled even on failure (for the report), emitted only on pass
-  emit::Report report;
-  std::string summary() const;
-};
+using SprayBoomOutcome = RecipeOutcome;
 
 /// Runs the recipe (steps 1–5 of the header).
 SprayBoomOutcome design_spray_boom(const SprayBoomDesignSpec& spec);
