@@ -121,16 +121,16 @@ DoublingSolution solve_dare_by_doubling(const MatrixXd& A, const MatrixXd& G, co
   return out;
 }
 
-bool solve_stein_by_squared_smith(const MatrixXd& Ac, const MatrixXd& C, MatrixXd& Delta, int max_iterations) {
+bool solve_stein_by_squared_smith(const MatrixXd& Ac, const MatrixXd& C, MatrixXd& Delta, int max_iterations,
+                                  double tolerance) {
   const int n = static_cast<int>(Ac.rows());
-  constexpr double kEps = std::numeric_limits<double>::epsilon();
   MatrixXd D = -C, M = Ac, MD(n, n), T(n, n), M2(n, n);
   for (int k = 0; k < max_iterations; ++k) {
     gemm(true, 1.0, M, D.data(), 0.0, MD);  // M_kᵀ Δ_k
     gemm(false, 1.0, MD, M.data(), 0.0, T);  // M_kᵀ Δ_k M_k
     D += T;
     if (!D.allFinite()) return false;
-    if (T.norm() <= kEps * D.norm()) {
+    if (T.norm() <= tolerance * D.norm()) {
       Delta = MatrixXd(0.5 * (D + D.transpose()));
       return true;
     }

@@ -34,9 +34,10 @@ DoublingSolution solve_dare_by_doubling(const Eigen::MatrixXd& A, const Eigen::M
 /// The Stein equation Acᵀ Δ Ac − Δ = C by the squared Smith iteration (Smith, SIAM J. Appl.
 /// Math. 16, 1968): Δ = −Σ_j (Acᵀ)^j C Ac^j, summed by doubling, Δ_{k+1} = Δ_k + M_kᵀ Δ_k M_k,
 /// M_{k+1} = M_k², M_0 = Ac, Δ_0 = −C. Needs ρ(Ac) < 1; converges in ≈ log₂(ln eps / ln ρ²)
-/// steps of three products. Returns false (Delta untouched) when it does not converge in
-/// max_iterations steps or the iterates blow up: the caller then uses a Schur-based solver.
+/// steps of three products; stops when the last term is below `tolerance` relative to the
+/// sum. Returns false (Delta untouched) when it does not converge in max_iterations steps
+/// or the iterates blow up: the caller then uses a Schur-based solver.
 bool solve_stein_by_squared_smith(const Eigen::MatrixXd& Ac, const Eigen::MatrixXd& C, Eigen::MatrixXd& Delta,
-                                  int max_iterations);
+                                  int max_iterations, double tolerance);
 
 }  // namespace smc::synth::riccati::detail

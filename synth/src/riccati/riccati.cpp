@@ -25,6 +25,12 @@ using Eigen::VectorXd;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Relative accuracy of the Newton correction from the squared Smith iteration.
+constexpr double kSmithTolerance = 1e-6;
+/// Doubling stops once the change of H_k is below this (relative) when Newton refinement
+/// follows: by quadratic convergence the next change would be ~its square, and the Newton
+/// step polishes the rest; without refinement it runs to 64 n eps.
+constexpr double kDoublingToleranceBeforeNewton = 1e-10;
 
 enum class Kind { Discrete, Continuous };
 
@@ -366,8 +372,7 @@ RiccatiResult& fail_with(RiccatiResult& out, RiccatiStatus status, std::string m
 /// sets status/message, clearing X) when X is not usable; `diagnose_cause` adds the PBH
 /// diagnosis to such a message.
 bool finish(Kind kind, const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R, const MatrixXd& S,
-            MatrixXd X, const RiccatiOptions& options, bool diagnose_cause, RiccatiResult& out) {
-  const Index n = A.rows();
+            MatrixXd X, const RiccatiOptions& options, bool diagnose_cause, double newton_trigger, RiccatiResult& out) {
   const double tol = options.boundary_tolerance;
   auto cause = [&] { return diagnose_cause ? diagnose(kind, A, B, Q, R, S, tol) : std::string(); };
   Evaluation ev = evaluate(kind, A, B, Q, R, S, X);
@@ -382,13 +387,16 @@ bool finish(Kind kind, const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, 
   // Newton refinement in correction form: Acᵀ Δ Ac − Δ = −F(X) (Hewer 1971) or
   // Acᵀ Δ + Δ Ac = −F(X) (Kleinman 1968), Ac = A − BK(X); a step is kept only if it
   // lowers the residual.
-  const double trigger = options.newton_trigger * static_cast<double>(n) * kEps;
+  const double trigger = newton_trigger;
   for (int step = 0; step < options.max_newton_steps && residual > trigger; ++step) {
     const MatrixXd Ac = A - B * ev.K;
     MatrixXd Delta;
     // DARE: the squared Smith iteration first (BLAS-3 products only; the closed loop is
-    // stable here unless X is wrong), SB03MD's Schur method when it does not converge.
-    const bool smith = kind == Kind::Discrete && detail::solve_stein_by_squared_smith(Ac, -ev.F, Delta, 24);
+    // stable here unless X is wrong), SB03MD's Schur method when it does not converge. The
+    // correction Δ is ~‖F‖ ≪ ‖X‖, so a relative accuracy of 1e-6 in Δ already leaves X
+    // accurate to rounding (Newton's error after the step is O(‖Δ‖²) + 1e-6‖Δ‖).
+    const bool smith =
+        kind == Kind::Discrete && detail::solve_stein_by_squared_smith(Ac, -ev.F, Delta, 24, kSmithTolerance);
     if (!smith && !solve_stein_or_lyapunov(kind, Ac, -ev.F, Delta)) break;
     const MatrixXd X1 = sym(X + Delta);
     Evaluation ev1 = evaluate(kind, A, B, Q, R, S, X1);
@@ -468,7 +476,10 @@ bool dare_by_doubling(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, c
     H = sym(H - bal.S * RinvSt);
   }
   const detail::DoublingSolution ds =
-      detail::solve_dare_by_doubling(As, G, H, options.max_doubling_steps, 64.0 * kEps * static_cast<double>(n));
+      detail::solve_dare_by_doubling(As, G, H, options.max_doubling_steps,
+                                     options.max_newton_steps > 0
+                                         ? std::max(kDoublingToleranceBeforeNewton, 64.0 * kEps * static_cast<double>(n))
+                                         : 64.0 * kEps * static_cast<double>(n));
   out.doubling_steps = ds.iterations;
   if (!ds.converged) {
     fail_with(out, RiccatiStatus::NumericalFailure, "doubling: " + ds.reason,
@@ -485,7 +496,11 @@ bool dare_by_doubling(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, c
     const VectorXd lam = Eigen::SelfAdjointEigenSolver<MatrixXd>(X, Eigen::EigenvaluesOnly).eigenvalues().cwiseAbs();
     out.rcond = std::sqrt((1.0 + lam.minCoeff() * lam.minCoeff()) / (1.0 + lam.maxCoeff() * lam.maxCoeff()));
   }
-  if (!finish(Kind::Discrete, A, B, Q, R, S, X, options, diagnose_cause, out)) return false;
+  // A doubling answer is refined down to newton_trigger · √n · eps (not · n · eps): its
+  // rounding error accumulates over the steps, and a Newton step by squared Smith is cheap
+  // (products only), so the answer's residual ends up at least as good as the Schur method's.
+  const double trigger = options.newton_trigger * std::sqrt(static_cast<double>(n)) * kEps;
+  if (!finish(Kind::Discrete, A, B, Q, R, S, X, options, diagnose_cause, trigger, out)) return false;
   // The symplectic pencil's eigenvalues: the stable λ(A − BK) and their reciprocals.
   out.pencil_eigs.resize(2 * n);
   for (Index k = 0; k < n; ++k) {
@@ -597,7 +612,7 @@ RiccatiResult solve(Kind kind, const MatrixXd& A, const MatrixXd& B, const Matri
     const double znorm = Z.norm();
     out.asymmetry = znorm > 0.0 && Z.allFinite() ? (Z - Z.transpose()).norm() / znorm : 0.0;
   }
-  finish(kind, A, B, Q, R, S, sym(X), options, true, out);
+  finish(kind, A, B, Q, R, S, sym(X), options, true, options.newton_trigger * static_cast<double>(n) * kEps, out);
   return out;
 }
 
