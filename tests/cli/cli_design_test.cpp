@@ -12,11 +12,8 @@
 #include <vector>
 
 #include "cli_json.hpp"
+#include "design_suite.hpp"
 #include "synth_runner.hpp"
-
-#ifndef SMCSYNTH_TEST_CXX_COMPILER
-#error "SMCSYNTH_TEST_CXX_COMPILER must name the C++ compiler driver"
-#endif
 
 namespace {
 
@@ -38,24 +35,11 @@ std::string example_with(const std::vector<std::pair<std::string, std::string>>&
   return smc::cli_test::text_with(kExample, edits);
 }
 
-using smc::cli_test::shell;
 
-class SprayBoomDesign : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::string(make_temp_dir());
-    run_ = new SynthRun(run_synth({"design", kExample, "-o", *dir_}));
-  }
-  static void TearDownTestSuite() {
-    std::filesystem::remove_all(*dir_);
-    delete dir_;
-    delete run_;
-  }
-  static std::string* dir_;
-  static SynthRun* run_;
+struct SprayBoomExample {
+  static std::string path() { return kExample; }
 };
-std::string* SprayBoomDesign::dir_ = nullptr;
-SynthRun* SprayBoomDesign::run_ = nullptr;
+using SprayBoomDesign = smc::cli_test::DesignRunSuite<SprayBoomExample>;
 
 TEST_F(SprayBoomDesign, PassesAndWritesEveryFile) {
   ASSERT_EQ(run_->exit_code, 0) << describe(*run_);
@@ -106,28 +90,19 @@ TEST_F(SprayBoomDesign, ChosenGainIsInsideEveryBoundAndBelowTheEvaluationBoundar
 
 TEST_F(SprayBoomDesign, GeneratedHeaderCompilesWithTheRuntimeAndRunsAStep) {
   ASSERT_EQ(run_->exit_code, 0) << describe(*run_);
-  const std::string main_c = *dir_ + "/firmware.c";
-  std::ofstream(main_c) << "#include \"gains.h\"\n#include <stdio.h>\n"
-                           "int main(void) {\n"
-                           "  smc_delay_smc c;\n"
-                           "  smc_delay_smc_gains g = smcsynth_spray_boom_gains();\n"
-                           "  double u;\n"
-                           "  if (smc_delay_smc_setup(&c, &g) != 0) return 1;\n"
-                           "  u = smc_delay_smc_step(&c, g.x_hat_initial, g.x_hat_initial + 1.0);\n"
-                           "  printf(\"%s %g\\n\", SMCSYNTH_SPRAY_BOOM_GAINS_SHA256, u);\n"
-                           "  return (u > 0.0 && u <= g.u_max) ? 0 : 2;\n"
-                           "}\n";
-  const std::string cxx = SMCSYNTH_TEST_CXX_COMPILER;
-  const std::string obj = *dir_ + "/firmware.o", exe = *dir_ + "/firmware";
+  const std::string firmware =
+      "#include \"gains.h\"\n#include <stdio.h>\n"
+      "int main(void) {\n"
+      "  smc_delay_smc c;\n"
+      "  smc_delay_smc_gains g = smcsynth_spray_boom_gains();\n"
+      "  double u;\n"
+      "  if (smc_delay_smc_setup(&c, &g) != 0) return 1;\n"
+      "  u = smc_delay_smc_step(&c, g.x_hat_initial, g.x_hat_initial + 1.0);\n"
+      "  printf(\"%s %g\\n\", SMCSYNTH_SPRAY_BOOM_GAINS_SHA256, u);\n"
+      "  return (u > 0.0 && u <= g.u_max) ? 0 : 2;\n"
+      "}\n";
   std::string out;
-  ASSERT_EQ(shell(cxx + " -x c -std=c99 -Wall -Wextra -Werror -pedantic -I" + *dir_ + " -I" +
-                      SMCSYNTH_TEST_RUNTIME_INCLUDE + " -c " + main_c + " -o " + obj,
-                  &out),
-            0)
-      << out;
-  ASSERT_EQ(shell(cxx + " " + obj + " " + SMCSYNTH_TEST_RUNTIME_LIB + " " + SMCSYNTH_TEST_LINK_FLAGS + " -o " + exe, &out), 0)
-      << out;
-  ASSERT_EQ(shell(exe, &out), 0) << out;
+  ASSERT_EQ(smc::cli_test::build_and_run_firmware(*dir_, firmware, &out), 0) << out;
   const auto gains = nlohmann::json::parse(read_text(*dir_ + "/gains.json"));
   EXPECT_EQ(out.substr(0, 64), gains.at("gains_sha256").get<std::string>()) << out;
 }

@@ -11,11 +11,8 @@
 #include <vector>
 
 #include "cli_json.hpp"
+#include "design_suite.hpp"
 #include "synth_runner.hpp"
-
-#ifndef SMCSYNTH_TEST_CXX_COMPILER
-#error "SMCSYNTH_TEST_CXX_COMPILER must name the C++ compiler driver"
-#endif
 
 namespace {
 
@@ -24,10 +21,8 @@ using smc::cli_test::expect_usage_error;
 using smc::cli_test::make_temp_dir;
 using smc::cli_test::read_text;
 using smc::cli_test::run_synth;
-using smc::cli_test::shell;
 using smc::cli_test::text_with;
 using smc::cli_test::write_text;
-using SynthRun = smc::cli_test::Run;
 
 const std::string kExamples = std::string(SMCSYNTH_SOURCE_DIR) + "/examples/";
 const std::string kEha = kExamples + "eha.toml";
@@ -38,22 +33,10 @@ double metric(const nlohmann::json& scenario, const std::string& name) {
   return scenario.at("metrics").at(name).at("value").get<double>();
 }
 
-class EhaDesign : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::string(make_temp_dir());
-    run_ = new SynthRun(run_synth({"design", kEha, "-o", *dir_}));
-  }
-  static void TearDownTestSuite() {
-    std::filesystem::remove_all(*dir_);
-    delete dir_;
-    delete run_;
-  }
-  static std::string* dir_;
-  static SynthRun* run_;
+struct EhaExample {
+  static std::string path() { return kEha; }
 };
-std::string* EhaDesign::dir_ = nullptr;
-SynthRun* EhaDesign::run_ = nullptr;
+using EhaDesign = smc::cli_test::DesignRunSuite<EhaExample>;
 
 TEST_F(EhaDesign, CasesIAndIIPassWithEveryCertificateAndTheSmcTenTimesBetterThanTheSpc) {
   ASSERT_EQ(run_->exit_code, 0) << describe(*run_);
@@ -79,29 +62,20 @@ TEST_F(EhaDesign, CasesIAndIIPassWithEveryCertificateAndTheSmcTenTimesBetterThan
 
 TEST_F(EhaDesign, GeneratedHeaderCompilesWithTheRuntimeAndRunsAStep) {
   ASSERT_EQ(run_->exit_code, 0) << describe(*run_);
-  const std::string main_c = *dir_ + "/firmware.c";
-  std::ofstream(main_c) << "#include \"gains.h\"\n#include <stdio.h>\n"
-                           "int main(void) {\n"
-                           "  smc_discrete_smc c;\n"
-                           "  smc_discrete_smc_gains g = smcsynth_eha_gains();\n"
-                           "  const double x[3] = {0.0, 0.0, 0.0}, xd[3] = {0.001, 0.0, 0.0};\n"
-                           "  double u;\n"
-                           "  if (smc_discrete_smc_setup(&c, &g) != SMC_DISCRETE_SMC_OK) return 1;\n"
-                           "  u = smc_discrete_smc_step(&c, x, xd, xd);\n"
-                           "  printf(\"%s %g\\n\", SMCSYNTH_EHA_GAINS_SHA256, u);\n"
-                           "  return (u > 0.0 && u <= g.u_max && !smc_discrete_smc_fault(&c)) ? 0 : 2;\n"
-                           "}\n";
-  const std::string cxx = SMCSYNTH_TEST_CXX_COMPILER;
-  const std::string obj = *dir_ + "/firmware.o", exe = *dir_ + "/firmware";
+  const std::string firmware =
+      "#include \"gains.h\"\n#include <stdio.h>\n"
+      "int main(void) {\n"
+      "  smc_discrete_smc c;\n"
+      "  smc_discrete_smc_gains g = smcsynth_eha_gains();\n"
+      "  const double x[3] = {0.0, 0.0, 0.0}, xd[3] = {0.001, 0.0, 0.0};\n"
+      "  double u;\n"
+      "  if (smc_discrete_smc_setup(&c, &g) != SMC_DISCRETE_SMC_OK) return 1;\n"
+      "  u = smc_discrete_smc_step(&c, x, xd, xd);\n"
+      "  printf(\"%s %g\\n\", SMCSYNTH_EHA_GAINS_SHA256, u);\n"
+      "  return (u > 0.0 && u <= g.u_max && !smc_discrete_smc_fault(&c)) ? 0 : 2;\n"
+      "}\n";
   std::string out;
-  ASSERT_EQ(shell(cxx + " -x c -std=c99 -Wall -Wextra -Werror -pedantic -I" + *dir_ + " -I" +
-                      SMCSYNTH_TEST_RUNTIME_INCLUDE + " -c " + main_c + " -o " + obj,
-                  &out),
-            0)
-      << out;
-  ASSERT_EQ(shell(cxx + " " + obj + " " + SMCSYNTH_TEST_RUNTIME_LIB + " " + SMCSYNTH_TEST_LINK_FLAGS + " -o " + exe, &out), 0)
-      << out;
-  ASSERT_EQ(shell(exe, &out), 0) << out;
+  ASSERT_EQ(smc::cli_test::build_and_run_firmware(*dir_, firmware, &out), 0) << out;
   const auto gains = nlohmann::json::parse(read_text(*dir_ + "/gains.json"));
   EXPECT_EQ(out.substr(0, 64), gains.at("gains_sha256").get<std::string>()) << out;
   EXPECT_EQ(gains.at("controller"), "discrete_smc");

@@ -10,8 +10,8 @@
 
 #include "../format_number.hpp"
 #include "eha_internal.hpp"
+#include "recipe_common.hpp"
 #include "smc/models/eha/continuous_model.hpp"
-#include "smc/runtime/version.hpp"
 #include "smc/synth/riccati/discretize.hpp"
 #include "smc/synth/riccati/lq_surface.hpp"
 #include "smc/verify/eha_controllers.hpp"
@@ -160,12 +160,7 @@ runtime::DiscreteSmcGains eha_smc_gains(const emit::GainSet& gs) {
 
 namespace {
 
-struct Cert {
-  std::string name, method;
-  bool holds = false;
-  double margin = 0.0;
-  std::string unit, detail;
-};
+using detail::Cert;
 
 std::string eigs_text(const Eigen::VectorXcd& v) {
   std::string s;
@@ -226,8 +221,11 @@ RecipeOutcome run(const EhaDesignSpec& spec, const std::optional<emit::GainSet>&
   // 3. β from the input-gain range of the box (including the one-sample discretisation).
   const auto range = detail::input_gain_range(spec, std::max(c1, 0.0), std::max(c2, 0.0));
   const bool beta_admissible = range.covering_beta < kSqrt3;
+  // Chosen β: margin × covering, capped at 1.7 (< √3); if the cap falls below an admissible
+  // covering value, the covering value itself. An inadmissible box keeps 1.7 (the failing
+  // certificate says why) so that its samples can still be simulated.
   double beta = spec.beta.value_or(std::min(spec.beta_margin * range.covering_beta, 1.7));
-  if (!spec.beta && spec.beta_margin * range.covering_beta >= kSqrt3 && beta_admissible) beta = range.covering_beta;
+  if (!spec.beta && beta < range.covering_beta && beta_admissible) beta = range.covering_beta;
   if (given) beta = given->value("beta");
   {
     Cert c;
@@ -319,9 +317,7 @@ RecipeOutcome run(const EhaDesignSpec& spec, const std::optional<emit::GainSet>&
     if (g.u_max > spec.u_max) {
       out.failures.push_back("the gain file's u_max = " + num(g.u_max) + " exceeds controller.u_max = " + num(spec.u_max));
     }
-    for (const auto& c : given->certificates) {
-      if (!c.holds) out.failures.push_back("the gain file records a failing certificate: " + c.name);
-    }
+    detail::reject_failing_recorded_certificates(out, *given);
   }
 
   // The gain set (struct order of smc_discrete_smc_gains).
@@ -344,20 +340,9 @@ RecipeOutcome run(const EhaDesignSpec& spec, const std::optional<emit::GainSet>&
               {"gamma", g.gamma, "", "boundary-layer factor"},
               {"u_max", g.u_max, "rad/s", "pump speed limit"},
               {"phi_initial", g.phi_initial, "m/s^2", "initial boundary-layer width"}};
-  gs.provenance.tool_version = smc::runtime::kVersionString;
-  gs.provenance.design_file = spec.path;
-  gs.provenance.design_sha256 = spec.design_sha256;
-  gs.provenance.date = emit::provenance_date();
-
+  detail::stamp_provenance(out, spec.path, spec.design_sha256, spec.name,
+                           "eha: LQ sliding surface + Misawa's discrete SMC (seed 001)");
   emit::Report& rep = out.report;
-  rep.title = "smcsynth design report: " + spec.name;
-  rep.system = spec.name;
-  rep.recipe = "eha: LQ sliding surface + Misawa's discrete SMC (seed 001)";
-  rep.provenance.tool_version = gs.provenance.tool_version;
-  rep.provenance.design_file = spec.path;
-  rep.provenance.design_hash = "sha256:" + spec.design_sha256;
-  rep.provenance.gains_hash = "sha256:" + gs.gains_sha256();
-  rep.provenance.date = gs.provenance.date;
   rep.notes.push_back("Design model: " + std::string(riccati::to_string(method)) + " discretisation of the linear part of (11) at Ts = " +
                       num(ts) + " s; the sign(v) friction terms are left to the switching gain (Sigma).");
   {
@@ -381,24 +366,11 @@ RecipeOutcome run(const EhaDesignSpec& spec, const std::optional<emit::GainSet>&
     }
     rep.comparisons.push_back(t);
   }
-  for (const auto& c : certs) {
-    emit::Certificate rc;
-    rc.name = c.name;
-    rc.method = c.method;
-    rc.holds = c.holds;
-    rc.margin = c.margin;
-    rc.unit = c.unit;
-    rc.detail = c.detail;
-    rep.certificates.push_back(rc);
-    gs.certificates.push_back({c.name, c.method, c.holds, c.margin, c.detail});
-    if (!c.holds) out.failures.push_back("certificate fails: " + c.name + " (" + c.detail + ")");
-  }
+  for (const auto& c : certs) detail::add_certificate(out, c);
 
   if (closed_loop && setup == runtime::DiscreteSmcStatus::ok) detail::verify_eha_scenarios(spec, g, rep, out.failures);
 
-  for (const auto& f : out.failures) rep.failures.push_back(f);
-  const auto verdict = emit::assess(rep);
-  out.pass = verdict.pass && out.failures.empty();
+  detail::conclude(out);
   return out;
 }
 

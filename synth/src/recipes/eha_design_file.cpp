@@ -2,28 +2,12 @@
 #include <cmath>
 
 #include "../design/toml_reader.hpp"
+#include "recipe_common.hpp"
 #include "smc/synth/emit/sha256.hpp"
 #include "smc/synth/recipes/eha.hpp"
 
 namespace smc::synth::recipes {
 namespace {
-
-std::vector<verify::Requirement> read_checks(const design::TomlDocument& doc, const design::TomlSection& sec,
-                                             const std::string& path) {
-  std::vector<verify::Requirement> out;
-  const toml::array* arr = doc.table->at_path(path).as_array();
-  if (arr == nullptr) sec.fail("checks", "expected an array of strings like \"tail_error <= 1e-5\"");
-  for (std::size_t i = 0; i < arr->size(); ++i) {
-    const auto* str = arr->get(i)->as_string();
-    if (str == nullptr) sec.fail("checks", "entry " + std::to_string(i) + ": expected a string");
-    try {
-      out.push_back(verify::Requirement::parse(str->get()));
-    } catch (const std::invalid_argument& e) {
-      sec.fail("checks", "entry " + std::to_string(i) + ": " + e.what());
-    }
-  }
-  return out;
-}
 
 runtime::ScheduledProportionalGains read_spc(const design::TomlSection& t, double u_max) {
   runtime::ScheduledProportionalGains g;
@@ -124,7 +108,7 @@ EhaDesignSpec read_eha_design(const std::string& path) {
 
   if (const auto req = root.table("requirements")) {
     s.settling_band = req->positive_or("settling_band", s.settling_band, "[m]");
-    if (req->has("checks")) s.requirements = read_checks(doc, *req, "requirements.checks");
+    if (req->has("checks")) s.requirements = detail::read_requirement_checks(doc, *req, "requirements.checks");
     req->finish();
   }
 
@@ -172,7 +156,7 @@ EhaDesignSpec read_eha_design(const std::string& path) {
     x.baseline = sc.boolean_or("baseline", true);
     if (sc.has("checks")) {
       // Per-scenario checks replace [requirements].checks for this scenario.
-      x.checks = read_checks(doc, sc, "scenario[" + std::to_string(k) + "].checks");
+      x.checks = detail::read_requirement_checks(doc, sc, "scenario[" + std::to_string(k) + "].checks");
       x.has_checks = true;
     }
     sc.finish();

@@ -9,6 +9,7 @@
 
 #include "../format_number.hpp"
 #include "eha_internal.hpp"
+#include "recipe_common.hpp"
 #include "smc/verify/eha_controllers.hpp"
 #include "smc/verify/eha_plants.hpp"
 #include "smc/verify/metrics.hpp"
@@ -16,7 +17,7 @@
 namespace smc::synth::recipes {
 namespace {
 
-std::string num(double v) { return synth::detail::format_number(v); }
+std::string num(double v) { return std::isnan(v) ? std::string("-") : synth::detail::format_number(v); }
 
 /// Fraction of the run at its end over which tail_error is taken.
 constexpr double kTailFraction = 0.2;
@@ -141,26 +142,15 @@ std::vector<double> friction_force(const verify::TimeSeries& ts, const models::E
 
 emit::Series series(const verify::TimeSeries& ts, const std::vector<double>& y, const std::string& label,
                     double scale = 1.0) {
-  emit::Series s;
-  s.label = label;
-  s.x = ts.time;
-  s.y.reserve(y.size());
-  for (double v : y) s.y.push_back(v * scale);
-  return s;
+  return detail::values_series(ts, y, label, scale);
 }
 
 emit::Series column(const verify::TimeSeries& ts, const std::string& name, const std::string& label, double scale = 1.0) {
-  const auto* c = ts.column(name);
-  return c ? series(ts, *c, label, scale) : series(ts, {}, label);
+  return detail::column_series(ts, name, label, scale);
 }
 
 emit::Plot plot(const std::string& title, const std::string& y, std::vector<emit::Series> s) {
-  emit::Plot p;
-  p.title = title;
-  p.x_label = "time [s]";
-  p.y_label = y;
-  p.series = std::move(s);
-  return p;
+  return detail::time_plot(title, y, std::move(s));
 }
 
 std::string unit_of(const std::string& metric) {

@@ -12,10 +12,10 @@
 #include "smc/models/spray_boom/design_model.hpp"
 #include "smc/models/spray_boom/evaluation_model.hpp"
 #include "smc/models/spray_boom/output_map.hpp"
-#include "smc/runtime/version.hpp"
 #include "smc/synth/delay/dead_zone_bound.hpp"
 #include "smc/synth/delay/delay_bounds.hpp"
 #include "smc/synth/delay/predictor_loop.hpp"
+#include "recipe_common.hpp"
 #include "spray_boom_internal.hpp"
 
 namespace smc::synth::recipes {
@@ -26,12 +26,7 @@ constexpr double kBar = 1e5;
 constexpr double kDeg = kPi / 180.0;
 std::string num(double v) { return synth::detail::format_number(v); }
 
-/// A certificate in both forms (report and gain file).
-struct Cert {
-  std::string name, method, unit, detail;  // unit: of the margin ("" = relative)
-  bool holds = false;
-  double margin = std::numeric_limits<double>::quiet_NaN();
-};
+using detail::Cert;
 
 /// Relative margin of "value < bound": 1 − value/bound (> 0 inside); 1 for an infinite bound,
 /// −1 for a non-positive or NaN one.
@@ -348,20 +343,9 @@ SprayBoomOutcome run(const SprayBoomDesignSpec& spec, const std::optional<emit::
               {"u_max", g.u_max, "V", "command saturation"},
               {"ts", g.ts, "s", "sample period"},
               {"x_hat_initial", g.x_hat_initial, "deg", "initial predictor state"}};
-  gs.provenance.tool_version = smc::runtime::kVersionString;
-  gs.provenance.design_file = spec.path;
-  gs.provenance.design_sha256 = spec.design_sha256;
-  gs.provenance.date = emit::provenance_date();
-
+  detail::stamp_provenance(out, spec.path, spec.design_sha256, spec.name,
+                           "spray_boom: delay-compensating sliding-mode controller (seed 000)");
   emit::Report& rep = out.report;
-  rep.title = "smcsynth design report: " + spec.name;
-  rep.system = spec.name;
-  rep.recipe = "spray_boom: delay-compensating sliding-mode controller (seed 000)";
-  rep.provenance.tool_version = gs.provenance.tool_version;
-  rep.provenance.design_file = spec.path;
-  rep.provenance.design_hash = "sha256:" + spec.design_sha256;
-  rep.provenance.gains_hash = "sha256:" + gs.gains_sha256();
-  rep.provenance.date = gs.provenance.date;
   rep.notes.push_back("Delay class of the plant: " + spec.delay_class.describe(spec.h_max) +
                       ". The delay switches with the direction of valve motion, so a constant-delay bound does not "
                       "certify it; the on-surface certificate uses " + b.surface_method + ".");
@@ -378,30 +362,14 @@ SprayBoomOutcome run(const SprayBoomDesignSpec& spec, const std::optional<emit::
                                       : " = " + num(spec.gain_margin) + " x the smallest bound, " + b.smallest_name +
                                             " = " + num(b.smallest)) +
                       ".");
-  for (const auto& c : certificates_for(spec, b, g, plants, plant_km)) {
-    emit::Certificate rc;
-    rc.name = c.name;
-    rc.method = c.method;
-    rc.holds = c.holds;
-    rc.margin = c.margin;
-    rc.detail = c.detail;
-    rep.certificates.push_back(rc);
-    gs.certificates.push_back({c.name, c.method, c.holds, c.margin, c.detail});
-    if (!c.holds) out.failures.push_back("certificate fails: " + c.name + " (" + c.detail + ")");
-  }
+  for (const auto& c : certificates_for(spec, b, g, plants, plant_km)) detail::add_certificate(out, c);
   rep.bound_ladder = ladder_for_report(b, g.e);
-  if (given) {
-    // A gain file that records a failing certificate is not accepted, whatever the re-check says.
-    for (const auto& c : given->certificates) {
-      if (!c.holds) out.failures.push_back("the gain file records a failing certificate: " + c.name);
-    }
-  }
+  // A gain file that records a failing certificate is not accepted, whatever the re-check says.
+  if (given) detail::reject_failing_recorded_certificates(out, *given);
 
   if (closed_loop && runnable) detail::verify_scenarios(spec, g, rep, out.failures);
 
-  for (const auto& f : out.failures) rep.failures.push_back(f);
-  const auto verdict = emit::assess(rep);
-  out.pass = verdict.pass && out.failures.empty();
+  detail::conclude(out);
   return out;
 }
 

@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "../design/toml_reader.hpp"
+#include "recipe_common.hpp"
 #include "smc/synth/emit/sha256.hpp"
 #include "smc/synth/recipes/spray_boom.hpp"
 
@@ -74,20 +75,8 @@ SprayBoomDesignSpec read_spray_boom_design(const std::string& path) {
 
   if (const auto req = root.table("requirements")) {
     s.settling_band = req->positive_or("settling_band", s.settling_band, "[bar]");
-    if (req->has("checks")) {
-      // checks = ["steady_state_error <= 0.03", ...]: metric names of verify/metrics.hpp.
-      const toml::array* arr = doc.table->at_path("requirements.checks").as_array();
-      if (arr == nullptr) req->fail("checks", "expected an array of strings like \"settling_time <= 1.5\"");
-      for (std::size_t i = 0; i < arr->size(); ++i) {
-        const auto* str = arr->get(i)->as_string();
-        if (str == nullptr) req->fail("checks", "entry " + std::to_string(i) + ": expected a string");
-        try {
-          s.requirements.push_back(verify::Requirement::parse(str->get()));
-        } catch (const std::invalid_argument& e) {
-          req->fail("checks", "entry " + std::to_string(i) + ": " + e.what());
-        }
-      }
-    }
+    // checks = ["steady_state_error <= 0.03", ...]: metric names of verify/metrics.hpp.
+    if (req->has("checks")) s.requirements = detail::read_requirement_checks(doc, *req, "requirements.checks");
     req->finish();
   }
 

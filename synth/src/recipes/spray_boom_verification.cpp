@@ -11,6 +11,7 @@
 #include "smc/verify/spray_boom_controllers.hpp"
 #include "smc/verify/spray_boom_plant.hpp"
 #include "smc/verify/stability_boundary.hpp"
+#include "recipe_common.hpp"
 #include "spray_boom_internal.hpp"
 
 namespace smc::synth::recipes {
@@ -78,23 +79,11 @@ std::string unit_of(const std::string& metric) {
 
 emit::Series series_of(const verify::TimeSeries& ts, const std::string& column, const std::string& label,
                        double scale = 1.0) {
-  emit::Series s;
-  s.label = label;
-  s.x = ts.time;
-  if (const auto* c = ts.column(column)) {
-    s.y.reserve(c->size());
-    for (double v : *c) s.y.push_back(v * scale);
-  }
-  return s;
+  return detail::column_series(ts, column, label, scale);
 }
 
 emit::Plot plot(const std::string& title, const std::string& y, std::vector<emit::Series> series) {
-  emit::Plot p;
-  p.title = title;
-  p.x_label = "time [s]";
-  p.y_label = y;
-  p.series = std::move(series);
-  return p;
+  return detail::time_plot(title, y, std::move(series));
 }
 
 }  // namespace
