@@ -155,6 +155,22 @@ TEST(EhaRefusals, PapersSurfaceShrunkLayerAndAnUncoveringBetaAreNotEmitted) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(EhaRefusals, ARequirementOnAMetricTheRunDoesNotProduceFailsInsteadOfAborting) {
+  // tail_error_ratio_to_spc needs the SPC baseline: without [baseline.spc] the scenarios
+  // fail that requirement (value n/a); the box samples, which run the SMC alone, skip it.
+  const std::string dir = make_temp_dir();
+  std::string text = text_with(kExamples + "eha_case3.toml",
+                               {{"checks = [\"tail_error <= 2e-4\"", "checks = [\"tail_error_ratio_to_spc <= 0.1\", \"tail_error <= 2e-4\""},
+                                {"[baseline.spc]\ngain_far = 6980.0\ngain_near = 42800.0\nband = 5e-4\n", ""}});
+  const std::string path = write_text(dir, "no_baseline.toml", text);
+  const auto r = run_synth({"design", path, "-o", dir + "/o"});
+  EXPECT_EQ(r.exit_code, 1) << describe(r);
+  EXPECT_NE(r.out.find("requirement fails: tail_error_ratio_to_spc"), std::string::npos) << r.out;
+  EXPECT_NE(read_text(dir + "/o/report.md").find("parameter vectors simulated, 0 fail"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/o/gains.h"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(EhaDesignFile, ErrorsNameFileLineColumnAndKey) {
   const std::string dir = make_temp_dir();
   auto bad = [&](const std::string& name, const std::string& from, const std::string& to) {

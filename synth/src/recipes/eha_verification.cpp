@@ -3,6 +3,7 @@
 // uncertainty box's vertices and random samples.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -205,6 +206,23 @@ const std::vector<verify::Requirement>& requirements_for(const EhaDesignSpec& sp
   return sc.has_checks ? sc.checks : spec.requirements;
 }
 
+/// The scenario's requirement checks on `table`. A requirement on a metric the run did not
+/// produce (e.g. tail_error_ratio_to_spc without a baseline, or a baseline run that failed)
+/// fails with a NaN value when `missing_fails`, and is skipped otherwise (the box samples,
+/// which run the SMC alone).
+std::vector<verify::RequirementCheck> checks_for(const EhaDesignSpec& spec, const EhaScenarioSpec& sc,
+                                                 const verify::MetricTable& table, bool missing_fails) {
+  std::vector<verify::RequirementCheck> out;
+  for (const auto& req : requirements_for(spec, sc)) {
+    if (table.contains(req.metric)) {
+      out.push_back(verify::check_requirement(req, table.value(req.metric)));
+    } else if (missing_fails) {
+      out.push_back(verify::check_requirement(req, std::numeric_limits<double>::quiet_NaN()));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 namespace detail {
@@ -239,8 +257,7 @@ void verify_eha_scenarios(const EhaDesignSpec& spec, const runtime::DiscreteSmcG
       }
     }
     for (const auto& [name, value] : smc.table.entries) rs.metrics.push_back({name, value, unit_of(name)});
-    const auto checks = verify::check_requirements(requirements_for(spec, sc), smc.table);
-    for (const auto& c : checks.checks) {
+    for (const auto& c : checks_for(spec, sc, smc.table, true)) {
       rs.requirements.push_back(emit::Requirement::from(c, unit_of(c.requirement.metric)));
       if (!c.holds) failures.push_back("scenario " + sc.name + ": requirement fails: " + c.summary());
     }
@@ -344,7 +361,7 @@ void verify_eha_scenarios(const EhaDesignSpec& spec, const runtime::DiscreteSmcG
       row.why = "simulation failed: " + r.result.summary();
     } else {
       row.tail = r.table.value("tail_error");
-      for (const auto& c : verify::check_requirements(requirements_for(spec, sc), r.table).checks) {
+      for (const auto& c : checks_for(spec, sc, r.table, false)) {
         if (!c.holds) {
           row.holds = false;
           if (row.why.empty()) row.why = c.summary();
