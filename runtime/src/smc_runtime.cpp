@@ -14,6 +14,7 @@
 
 #include "smc/runtime/delay_smc.hpp"
 #include "smc/runtime/discrete_smc.hpp"
+#include "smc/runtime/friction_drive_control.hpp"
 #include "smc/runtime/numeric.hpp"
 #include "smc/runtime/pid.hpp"
 #include "smc/runtime/version.hpp"
@@ -102,11 +103,31 @@ static_assert(SMC_PID_INVALID_SAMPLE_PERIOD ==
 static_assert(SMC_PID_INVALID_INITIAL_INTEGRAL ==
                   static_cast<int>(rt::PidStatus::invalid_initial_integral), "");
 
+static_assert(sizeof(double) + sizeof(rt::FrictionDriveControl) <= sizeof(smc_friction_drive),
+              "SMC_FRICTION_DRIVE_STORAGE_DOUBLES is too small for smc::runtime::FrictionDriveControl");
+static_assert(alignof(rt::FrictionDriveControl) <= alignof(double) &&
+                  std::is_trivially_destructible<rt::FrictionDriveControl>::value, "");
+static_assert(SMC_FRICTION_DRIVE_LAW_KINEMATIC == static_cast<int>(rt::FrictionDriveLaw::kinematic), "");
+static_assert(SMC_FRICTION_DRIVE_LAW_MASTER_SLAVE == static_cast<int>(rt::FrictionDriveLaw::master_slave), "");
+static_assert(SMC_FRICTION_DRIVE_LAW_ROBUST == static_cast<int>(rt::FrictionDriveLaw::robust), "");
+static_assert(SMC_FRICTION_DRIVE_OK == static_cast<int>(rt::FrictionDriveStatus::ok), "");
+static_assert(SMC_FRICTION_DRIVE_NOT_SET_UP == static_cast<int>(rt::FrictionDriveStatus::not_set_up), "");
+static_assert(SMC_FRICTION_DRIVE_INVALID_LAW == static_cast<int>(rt::FrictionDriveStatus::invalid_law), "");
+static_assert(SMC_FRICTION_DRIVE_INVALID_K == static_cast<int>(rt::FrictionDriveStatus::invalid_k), "");
+static_assert(SMC_FRICTION_DRIVE_INVALID_KP == static_cast<int>(rt::FrictionDriveStatus::invalid_kp), "");
+static_assert(SMC_FRICTION_DRIVE_INVALID_KI == static_cast<int>(rt::FrictionDriveStatus::invalid_ki), "");
+static_assert(SMC_FRICTION_DRIVE_INVALID_RADIUS == static_cast<int>(rt::FrictionDriveStatus::invalid_radius), "");
+static_assert(SMC_FRICTION_DRIVE_INVALID_SAMPLE_PERIOD ==
+                  static_cast<int>(rt::FrictionDriveStatus::invalid_sample_period), "");
+static_assert(SMC_FRICTION_DRIVE_INVALID_OUTPUT_LIMIT ==
+                  static_cast<int>(rt::FrictionDriveStatus::invalid_output_limit), "");
+
 // ------------------------------------------------------------------------- handles
 
 constexpr std::uint64_t kDelaySmcMarker = 0x534d4344454c4159ULL;  // "SMCDELAY"
 constexpr std::uint64_t kPidMarker = 0x534d435049444354ULL;       // "SMCPIDCT"
 constexpr std::uint64_t kDiscreteSmcMarker = 0x534d434453534d43ULL;  // "SMCDSSMC"
+constexpr std::uint64_t kFrictionDriveMarker = 0x534d434652445256ULL;  // "SMCFRDRV"
 
 bool has_marker(const double* storage, std::uint64_t marker) {
   std::uint64_t word = 0;
@@ -175,6 +196,19 @@ rt::DiscreteSmcGains to_cpp(const smc_discrete_smc_gains& g) {
   out.gamma = g.gamma;
   out.u_max = g.u_max;
   out.phi_initial = g.phi_initial;
+  return out;
+}
+
+rt::FrictionDriveGains to_cpp(const smc_friction_drive_gains& g) {
+  rt::FrictionDriveGains out;
+  out.law = static_cast<rt::FrictionDriveLaw>(g.law);
+  out.k = g.k;
+  out.kp = g.kp;
+  out.ki = g.ki;
+  out.master_radius = g.master_radius;
+  out.slave_radius = g.slave_radius;
+  out.ts = g.ts;
+  out.u_max = g.u_max;
   return out;
 }
 
@@ -347,6 +381,46 @@ const char* smc_discrete_smc_status_string(int status) {
     return "null_argument";
   }
   return rt::to_string(static_cast<rt::DiscreteSmcStatus>(status));
+}
+
+int smc_friction_drive_setup(smc_friction_drive* controller, const smc_friction_drive_gains* gains) {
+  if (controller == nullptr) {
+    return SMC_FRICTION_DRIVE_NULL_ARGUMENT;
+  }
+  rt::FrictionDriveControl* c = construct<rt::FrictionDriveControl>(controller, kFrictionDriveMarker);
+  if (gains == nullptr) {
+    return SMC_FRICTION_DRIVE_NULL_ARGUMENT;
+  }
+  return static_cast<int>(c->setup(to_cpp(*gains)));
+}
+
+double smc_friction_drive_step(smc_friction_drive* controller, double slave_speed, double master_speed,
+                               double desired_speed) {
+  rt::FrictionDriveControl* c = object<rt::FrictionDriveControl>(controller, kFrictionDriveMarker);
+  return c == nullptr ? 0.0 : c->step(slave_speed, master_speed, desired_speed);
+}
+
+void smc_friction_drive_reset(smc_friction_drive* controller) {
+  if (rt::FrictionDriveControl* c = object<rt::FrictionDriveControl>(controller, kFrictionDriveMarker)) {
+    c->reset();
+  }
+}
+
+int smc_friction_drive_fault(const smc_friction_drive* controller) {
+  const rt::FrictionDriveControl* c = object<rt::FrictionDriveControl>(controller, kFrictionDriveMarker);
+  return c == nullptr || c->fault() ? 1 : 0;
+}
+
+double smc_friction_drive_integral(const smc_friction_drive* controller) {
+  const rt::FrictionDriveControl* c = object<rt::FrictionDriveControl>(controller, kFrictionDriveMarker);
+  return c == nullptr ? 0.0 : c->integral();
+}
+
+const char* smc_friction_drive_status_string(int status) {
+  if (status == SMC_FRICTION_DRIVE_NULL_ARGUMENT) {
+    return "null_argument";
+  }
+  return rt::to_string(static_cast<rt::FrictionDriveStatus>(status));
 }
 
 }  // extern "C"

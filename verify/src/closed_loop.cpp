@@ -1,5 +1,6 @@
 #include "smc/verify/closed_loop.hpp"
 
+#include "smc/verify/implicit_integrator.hpp"
 #include "smc/verify/sensor_noise.hpp"
 
 #include <algorithm>
@@ -79,37 +80,16 @@ std::string SimulationResult::summary() const {
   return os.str();
 }
 
-SimulationResult simulate(Plant& plant, SampledController& controller, const Scenario& scenario,
-                          const ClosedLoopOptions& options) {
-  scenario.validate();
-  options.validate();
+namespace {
+
+/// The sampled loop of the header with either integrator.
+template <class Integrator>
+SimulationResult run_loop(Integrator& integrator, Plant& plant, SampledController& controller,
+                          const Scenario& scenario, const ClosedLoopOptions& options) {
   const double Ts = controller.sample_period();
-  if (!(Ts > 0.0) || !std::isfinite(Ts)) {
-    throw std::invalid_argument("controller: sample_period() must be finite and > 0");
-  }
   const std::size_t n = plant.state_size();
   const std::size_t m = plant.input_size();
   const std::size_t p = plant.output_size();
-  if (controller.command_size() != m) {
-    throw std::invalid_argument("controller: command_size() " +
-                                std::to_string(controller.command_size()) +
-                                " differs from the plant's input_size() " + std::to_string(m));
-  }
-  if (p == 0) throw std::invalid_argument("plant: output_size() must be > 0");
-  for (std::size_t j : options.recorded_states) {
-    if (j >= n) {
-      throw std::invalid_argument("recorded_states: index " + std::to_string(j) +
-                                  " out of range (n = " + std::to_string(n) + ")");
-    }
-  }
-  if (options.initial_command.size() > 0 && options.initial_command.size() != idx(m)) {
-    throw std::invalid_argument("initial_command: expected " + std::to_string(m) + " entries");
-  }
-
-  plant.configure(scenario.parameter_set, scenario.parameter_overrides);
-  plant.reset();
-  controller.reset();
-
   std::vector<std::size_t> recorded = options.recorded_states;
   if (recorded.empty()) {
     for (std::size_t j = 0; j < n; ++j) recorded.push_back(j);
@@ -130,7 +110,6 @@ SimulationResult simulate(Plant& plant, SampledController& controller, const Sce
   const double t_final = scenario.end_time();
   const Signal& disturbance = scenario.disturbance;
 
-  DormandPrinceIntegrator integrator(plant, options.integrator);
   integrator.initialize(t0, plant.initial_state(), scenario.sensor_delay);
 
   Eigen::VectorXd u_applied =
@@ -231,6 +210,47 @@ SimulationResult simulate(Plant& plant, SampledController& controller, const Sce
   result.integration = integrator.stats();
   result.events = integrator.events();
   return result;
+}
+
+}  // namespace
+
+SimulationResult simulate(Plant& plant, SampledController& controller, const Scenario& scenario,
+                          const ClosedLoopOptions& options) {
+  scenario.validate();
+  options.validate();
+  const double Ts = controller.sample_period();
+  if (!(Ts > 0.0) || !std::isfinite(Ts)) {
+    throw std::invalid_argument("controller: sample_period() must be finite and > 0");
+  }
+  const std::size_t n = plant.state_size();
+  const std::size_t m = plant.input_size();
+  const std::size_t p = plant.output_size();
+  if (controller.command_size() != m) {
+    throw std::invalid_argument("controller: command_size() " +
+                                std::to_string(controller.command_size()) +
+                                " differs from the plant's input_size() " + std::to_string(m));
+  }
+  if (p == 0) throw std::invalid_argument("plant: output_size() must be > 0");
+  for (std::size_t j : options.recorded_states) {
+    if (j >= n) {
+      throw std::invalid_argument("recorded_states: index " + std::to_string(j) +
+                                  " out of range (n = " + std::to_string(n) + ")");
+    }
+  }
+  if (options.initial_command.size() > 0 && options.initial_command.size() != idx(m)) {
+    throw std::invalid_argument("initial_command: expected " + std::to_string(m) + " entries");
+  }
+
+  plant.configure(scenario.parameter_set, scenario.parameter_overrides);
+  plant.reset();
+  controller.reset();
+
+  if (options.integrator.method == IntegrationMethod::tr_bdf2) {
+    TrBdf2Integrator integrator(plant, options.integrator);
+    return run_loop(integrator, plant, controller, scenario, options);
+  }
+  DormandPrinceIntegrator integrator(plant, options.integrator);
+  return run_loop(integrator, plant, controller, scenario, options);
 }
 
 }  // namespace smc::verify

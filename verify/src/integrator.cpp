@@ -32,6 +32,14 @@ inline int sign_of(double v) { return v > 0.0 ? 1 : (v < 0.0 ? -1 : 0); }
 
 }  // namespace
 
+const char* to_string(IntegrationMethod method) {
+  switch (method) {
+    case IntegrationMethod::dormand_prince: return "dormand_prince";
+    case IntegrationMethod::tr_bdf2: return "tr_bdf2";
+  }
+  return "unknown";
+}
+
 const char* to_string(IntegrationStatus status) {
   switch (status) {
     case IntegrationStatus::not_started: return "not_started";

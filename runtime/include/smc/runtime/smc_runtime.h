@@ -224,6 +224,58 @@ double smc_discrete_smc_surface(const smc_discrete_smc* controller);
 double smc_discrete_smc_layer_width(const smc_discrete_smc* controller);
 const char* smc_discrete_smc_status_string(int status);
 
+/* Speed control of a friction-driven slave wheel, seed 002 (smc/runtime/friction_drive_control.hpp):
+ *   kinematic    (Thm 1):    u = master speed = (r w - k e - ki eta) / rho
+ *   master_slave (Thm 2):    u = master torque = -k e1
+ *   robust       ((31)-(33)): u = -k e1 - kp e - ki eta
+ * with e = w - wd, e1 = w1 - (r/rho) wd, eta = integral of e (conditional integration,
+ * |ki eta| bounded by the command range), |u| <= u_max. A non-finite input gives 0 and the fault. */
+#define SMC_FRICTION_DRIVE_STORAGE_DOUBLES 20
+
+enum {
+  SMC_FRICTION_DRIVE_LAW_KINEMATIC = 0,
+  SMC_FRICTION_DRIVE_LAW_MASTER_SLAVE = 1,
+  SMC_FRICTION_DRIVE_LAW_ROBUST = 2
+};
+
+typedef struct smc_friction_drive_gains {
+  int law;              /* SMC_FRICTION_DRIVE_LAW_* */
+  double k;             /* > 0 */
+  double kp;            /* >= 0, robust law only */
+  double ki;            /* robust: > 0; kinematic: >= 0; master_slave: 0 */
+  double master_radius; /* rho > 0 [m] */
+  double slave_radius;  /* r > 0 [m] */
+  double ts;            /* sample period [s], > 0 */
+  double u_max;         /* > 0 */
+} smc_friction_drive_gains;
+
+typedef struct smc_friction_drive {
+  double storage_[SMC_FRICTION_DRIVE_STORAGE_DOUBLES]; /* opaque */
+} smc_friction_drive;
+
+/* Status codes of smc_friction_drive_setup (the values of smc::runtime::FrictionDriveStatus). */
+enum {
+  SMC_FRICTION_DRIVE_NULL_ARGUMENT = -1,
+  SMC_FRICTION_DRIVE_OK = 0,
+  SMC_FRICTION_DRIVE_NOT_SET_UP = 1,
+  SMC_FRICTION_DRIVE_INVALID_LAW = 2,
+  SMC_FRICTION_DRIVE_INVALID_K = 3,
+  SMC_FRICTION_DRIVE_INVALID_KP = 4,
+  SMC_FRICTION_DRIVE_INVALID_KI = 5,
+  SMC_FRICTION_DRIVE_INVALID_RADIUS = 6,
+  SMC_FRICTION_DRIVE_INVALID_SAMPLE_PERIOD = 7,
+  SMC_FRICTION_DRIVE_INVALID_OUTPUT_LIMIT = 8
+};
+
+int smc_friction_drive_setup(smc_friction_drive* controller, const smc_friction_drive_gains* gains);
+double smc_friction_drive_step(smc_friction_drive* controller, double slave_speed, double master_speed,
+                               double desired_speed);
+void smc_friction_drive_reset(smc_friction_drive* controller);
+int smc_friction_drive_fault(const smc_friction_drive* controller);
+/* eta for the next sample; 0 if not set up. */
+double smc_friction_drive_integral(const smc_friction_drive* controller);
+const char* smc_friction_drive_status_string(int status);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

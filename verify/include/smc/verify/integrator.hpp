@@ -21,7 +21,16 @@
 
 namespace smc::verify {
 
+/// Which integrator the closed loop uses (closed_loop.hpp).
+enum class IntegrationMethod {
+  dormand_prince,  ///< explicit 5(4), events and delays (this header)
+  tr_bdf2,         ///< implicit, L-stable, for stiff plants without delays or events
+                   ///< (implicit_integrator.hpp)
+};
+const char* to_string(IntegrationMethod method);
+
 struct IntegratorOptions {
+  IntegrationMethod method = IntegrationMethod::dormand_prince;
   double relative_tolerance = 1e-7;  ///< per-step relative error target; smaller = slower
   double absolute_tolerance = 1e-9;  ///< per-step absolute error target (state units)
   double initial_step = 0.0;         ///< [s]; 0 = automatic (Hairer's starting-step estimate)
