@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "smc/runtime/discrete_smc.hpp"
+#include "smc/runtime/friction_drive_control.hpp"
 #include "smc/runtime/pid.hpp"
 #include "smc/runtime/scheduled_proportional.hpp"
 #include "smc/runtime/smc_runtime.h"
@@ -654,6 +655,39 @@ TEST(RuntimeAllocation, Seed001ControllersNeverAllocate) {
   }
   smc.reset();
   spc.reset();
+  g_count_allocations = false;
+  EXPECT_TRUE(ok);
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+TEST(RuntimeAllocation, Seed002ControllerNeverAllocates) {
+  double sum = 0.0;
+  bool ok = true;
+  g_allocations = 0;
+  g_count_allocations = true;
+  for (const rt::FrictionDriveLaw law :
+       {rt::FrictionDriveLaw::kinematic, rt::FrictionDriveLaw::master_slave, rt::FrictionDriveLaw::robust}) {
+    rt::FrictionDriveGains g;
+    g.law = law;
+    g.k = 0.1;
+    g.kp = law == rt::FrictionDriveLaw::robust ? 0.5 : 0.0;
+    g.ki = law == rt::FrictionDriveLaw::master_slave ? 0.0 : 0.5;
+    g.master_radius = 0.3;
+    g.slave_radius = 0.5;
+    g.ts = 1e-3;
+    g.u_max = 20.0;
+    rt::FrictionDriveControl c;
+    smc_friction_drive cc{};
+    const smc_friction_drive_gains cg{static_cast<int>(law), g.k, g.kp, g.ki, g.master_radius, g.slave_radius, g.ts, g.u_max};
+    ok = ok && c.setup(g) == rt::FrictionDriveStatus::ok && smc_friction_drive_setup(&cc, &cg) == SMC_FRICTION_DRIVE_OK;
+    for (int k = 0; k < 10000; ++k) {
+      const double w = (k % 1000 == 999) ? kNaN : 1e-3 * k;
+      sum += c.step(w, 2.0 * w, 2.0) + smc_friction_drive_step(&cc, w, 2.0 * w, 2.0);
+    }
+    c.reset();
+    smc_friction_drive_reset(&cc);
+  }
   g_count_allocations = false;
   EXPECT_TRUE(ok);
   EXPECT_TRUE(std::isfinite(sum));
