@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +15,7 @@
 #include "smc/synth/emit/gain_set.hpp"
 #include "smc/synth/emit/report.hpp"
 #include "smc/synth/recipes/eha.hpp"
+#include "smc/synth/recipes/friction_drive.hpp"
 #include "smc/synth/recipes/spray_boom.hpp"
 
 namespace smc::synth::cli {
@@ -38,11 +41,56 @@ void print_outcome(std::ostream& out, const recipes::RecipeOutcome& o) {
   for (const auto& f : o.failures) out << "  " << one_line(f) << '\n';
 }
 
+/// One recipe's entry points over its parsed design file (read once, validated up front).
+struct RecipeDriver {
+  std::string controller;      ///< runtime controller type of its gain sets
+  std::string design_sha256;
+  std::string first_scenario;
+  std::function<recipes::RecipeOutcome()> design;
+  std::function<recipes::RecipeOutcome()> choose;
+  std::function<recipes::RecipeOutcome(const emit::GainSet&)> verify;
+  std::function<verify::SimulationResult(const emit::GainSet&, const std::string&)> simulate;
+};
+
+template <class Spec>
+void bind(RecipeDriver& d, std::shared_ptr<const Spec> spec, recipes::RecipeOutcome (*design)(const Spec&),
+          recipes::RecipeOutcome (*choose)(const Spec&),
+          recipes::RecipeOutcome (*verify)(const Spec&, const emit::GainSet&),
+          verify::SimulationResult (*simulate)(const Spec&, const emit::GainSet&, const std::string&)) {
+  d.design_sha256 = spec->design_sha256;
+  d.first_scenario = spec->scenarios.front().name;
+  d.design = [spec, design] { return design(*spec); };
+  d.choose = [spec, choose] { return choose(*spec); };
+  d.verify = [spec, verify](const emit::GainSet& g) { return verify(*spec, g); };
+  d.simulate = [spec, simulate](const emit::GainSet& g, const std::string& s) { return simulate(*spec, g, s); };
+}
+
+/// Reads (and validates) the design file of `recipe`.
+RecipeDriver make_driver(const std::string& recipe, const std::string& path) {
+  RecipeDriver d;
+  if (recipe == "eha") {
+    d.controller = "discrete_smc";
+    bind(d, std::make_shared<const recipes::EhaDesignSpec>(recipes::read_eha_design(path)), &recipes::design_eha,
+         &recipes::choose_eha_gains, &recipes::verify_eha, &recipes::simulate_eha);
+  } else if (recipe == "friction_drive") {
+    d.controller = "friction_drive";
+    bind(d, std::make_shared<const recipes::FrictionDriveDesignSpec>(recipes::read_friction_drive_design(path)),
+         &recipes::design_friction_drive, &recipes::choose_friction_drive_gains, &recipes::verify_friction_drive,
+         &recipes::simulate_friction_drive);
+  } else {
+    d.controller = "delay_smc";
+    bind(d, std::make_shared<const recipes::SprayBoomDesignSpec>(recipes::read_spray_boom_design(path)),
+         &recipes::design_spray_boom, &recipes::choose_spray_boom_gains, &recipes::verify_spray_boom,
+         &recipes::simulate_spray_boom);
+  }
+  return d;
+}
+
 }  // namespace
 
 CLI::App* add_design_command(CLI::App& app, DesignArgs& args) {
   CLI::App* cmd = app.add_subcommand("design", "Design file -> certified, verified gain set (gains.h, gains.json, reports)");
-  cmd->add_option("file", args.file, "design file (TOML), e.g. examples/spray_boom.toml or examples/eha.toml")->required()->type_name("FILE");
+  cmd->add_option("file", args.file, "design file (TOML), e.g. examples/spray_boom.toml, examples/eha.toml, examples/friction_drive.toml")->required()->type_name("FILE");
   cmd->add_option("-o,--out", args.out_dir, "output directory (created)")->required()->type_name("DIR");
   cmd->add_flag("--quiet", args.quiet, "print only the verdict line");
   cmd->footer("Writes DIR/report.json, report.md, report.html always, and DIR/gains.h, gains.json only if\n"
@@ -71,11 +119,7 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args) {
 
 int run_design(const DesignArgs& args) {
   // Read (and validate) the whole design before touching the output directory.
-  const std::string recipe = recipes::design_file_recipe(args.file);
-  std::optional<recipes::SprayBoomDesignSpec> spray;
-  std::optional<recipes::EhaDesignSpec> eha;
-  if (recipe == "eha") eha = recipes::read_eha_design(args.file);
-  else spray = recipes::read_spray_boom_design(args.file);
+  const RecipeDriver driver = make_driver(recipes::design_file_recipe(args.file), args.file);
   std::error_code ec;
   fs::create_directories(args.out_dir, ec);
   if (ec || !fs::is_directory(args.out_dir)) {
@@ -87,7 +131,7 @@ int run_design(const DesignArgs& args) {
     fs::remove(dir / f, ec);
     if (ec) throw std::invalid_argument("--out: cannot remove the old " + (dir / f).string() + ": " + ec.message());
   }
-  const auto outcome = eha ? recipes::design_eha(*eha) : recipes::design_spray_boom(*spray);
+  const auto outcome = driver.design();
   const auto files = emit::write_report_files(outcome.report, dir);
   if (outcome.pass) {
     // Both or neither: gains.json first, removed again if gains.h cannot be written.
@@ -114,17 +158,9 @@ int run_verify(const VerifyArgs& args) {
     throw std::invalid_argument("--design: " + design + " is a " + recipe + " design, the gain file is of recipe " +
                                 gains.recipe);
   }
-  std::string design_sha256;
-  recipes::RecipeOutcome outcome;
-  if (recipe == "eha") {
-    const auto spec = recipes::read_eha_design(design);
-    design_sha256 = spec.design_sha256;
-    outcome = recipes::verify_eha(spec, gains);
-  } else {
-    const auto spec = recipes::read_spray_boom_design(design);
-    design_sha256 = spec.design_sha256;
-    outcome = recipes::verify_spray_boom(spec, gains);
-  }
+  const RecipeDriver driver = make_driver(recipe, design);
+  const std::string design_sha256 = driver.design_sha256;
+  const recipes::RecipeOutcome outcome = driver.verify(gains);
   print_outcome(std::cout, outcome);
   bool ok = outcome.pass;
   if (design_sha256 != gains.provenance.design_sha256) {
@@ -141,17 +177,13 @@ int run_verify(const VerifyArgs& args) {
 
 int run_simulate(const SimulateArgs& args) {
   const std::string recipe = recipes::design_file_recipe(args.file);
-  const std::string controller = recipe == "eha" ? "discrete_smc" : "delay_smc";
-  std::optional<recipes::SprayBoomDesignSpec> spray;
-  std::optional<recipes::EhaDesignSpec> eha;
-  if (recipe == "eha") eha = recipes::read_eha_design(args.file);
-  else spray = recipes::read_spray_boom_design(args.file);
-  const std::string scenario =
-      !args.scenario.empty() ? args.scenario : eha ? eha->scenarios.front().name : spray->scenarios.front().name;
+  const RecipeDriver driver = make_driver(recipe, args.file);
+  const std::string& controller = driver.controller;
+  const std::string scenario = !args.scenario.empty() ? args.scenario : driver.first_scenario;
   bool certified = true;
   emit::GainSet gains;
   if (args.gains.empty()) {
-    const auto chosen = eha ? recipes::choose_eha_gains(*eha) : recipes::choose_spray_boom_gains(*spray);
+    const auto chosen = driver.choose();
     gains = chosen.gains;
     certified = chosen.pass;
     if (!certified) {
@@ -164,8 +196,7 @@ int run_simulate(const SimulateArgs& args) {
                                   gains.recipe + ", expected " + controller + " / " + recipe);
     }
   }
-  const auto result =
-      eha ? recipes::simulate_eha(*eha, gains, scenario) : recipes::simulate_spray_boom(*spray, gains, scenario);
+  const auto result = driver.simulate(gains, scenario);
   std::ostringstream csv;
   result.series.write_csv(csv);
   if (args.csv.empty()) {

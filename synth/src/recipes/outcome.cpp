@@ -17,7 +17,7 @@ std::string RecipeOutcome::summary() const {
 
 std::string design_file_recipe(const std::string& path) {
   const design::TomlDocument doc = design::read_toml(path);
-  return doc.root().require_table("design").choice("recipe", {"spray_boom", "eha"});
+  return doc.root().require_table("design").choice("recipe", {"spray_boom", "eha", "friction_drive"});
 }
 
 }  // namespace smc::synth::recipes
