@@ -97,6 +97,24 @@ TEST_F(FrictionDriveDesign, VerifyAndSimulateUseTheGains) {
       << text.substr(0, 200);
 }
 
+TEST(FrictionDriveKinematic, ThmOneLawPassesWithItsLyapunovFunctionAndRejectsTheTorque) {
+  const std::string dir = make_temp_dir();
+  const auto r = run_synth({"design", std::string(SMCSYNTH_SOURCE_DIR) + "/examples/friction_drive_kinematic.toml", "-o", dir});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  const auto doc = report_of(dir);
+  ASSERT_EQ(doc.at("scenarios").size(), 2U);
+  const auto& ideal = doc["scenarios"][0];
+  bool lyapunov = false;
+  for (const auto& q : ideal.at("requirements")) {
+    if (q.at("name").get<std::string>().rfind("lyapunov_rise (Thm 1)", 0) == 0) lyapunov = q.at("holds").get<bool>();
+  }
+  EXPECT_TRUE(lyapunov) << ideal.dump();
+  EXPECT_NEAR(metric(doc["scenarios"][1], "final_force"), 2.0, 1e-3);
+  EXPECT_LT(metric(doc["scenarios"][1], "final_speed_error"), 1e-3);
+  EXPECT_NE(read_text(dir + "/gains.h").find("SMCSYNTH_FRICTION_DRIVE_LAW (0)"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(FrictionDriveRefusals, RegimesOfTheBoundAndThePLawUnderATorque) {
   const std::string dir = make_temp_dir();
   struct Case {

@@ -312,7 +312,8 @@ RecipeOutcome run(const FrictionDriveDesignSpec& spec, const std::optional<emit:
   {
     Cert c;
     c.name = "sampled stick loop Schur stable at Ts";
-    c.method = "zero-order hold of the linearisation at Ts = " + num(g.ts) + " s, forward-Euler integral";
+    c.method = "zero-order hold of the linearisation at Ts = " + num(g.ts) + " s" +
+               std::string(g.ki > 0.0 ? ", forward-Euler integral" : "");
     c.holds = setup == runtime::FrictionDriveStatus::ok && stick.sampled_radius < 1.0 && stick.kappa_min > 0.0;
     c.margin = 1.0 - stick.sampled_radius;
     c.detail = "spectral radius " + num(stick.sampled_radius);
