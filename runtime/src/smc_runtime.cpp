@@ -15,6 +15,7 @@
 #include "smc/runtime/delay_smc.hpp"
 #include "smc/runtime/discrete_smc.hpp"
 #include "smc/runtime/friction_drive_control.hpp"
+#include "smc/runtime/ismc_backstepping.hpp"
 #include "smc/runtime/numeric.hpp"
 #include "smc/runtime/pid.hpp"
 #include "smc/runtime/version.hpp"
@@ -122,12 +123,35 @@ static_assert(SMC_FRICTION_DRIVE_INVALID_SAMPLE_PERIOD ==
 static_assert(SMC_FRICTION_DRIVE_INVALID_OUTPUT_LIMIT ==
                   static_cast<int>(rt::FrictionDriveStatus::invalid_output_limit), "");
 
+static_assert(sizeof(double) + sizeof(rt::IsmcBackstepping) <= sizeof(smc_ismc_backstepping),
+              "SMC_ISMC_BACKSTEPPING_STORAGE_DOUBLES is too small for smc::runtime::IsmcBackstepping");
+static_assert(alignof(rt::IsmcBackstepping) <= alignof(double) &&
+                  std::is_trivially_destructible<rt::IsmcBackstepping>::value, "");
+static_assert(SMC_EXCITER_SURFACE_CONVENTIONAL == static_cast<int>(rt::ExciterSurface::conventional), "");
+static_assert(SMC_EXCITER_DIFFERENTIATOR_LEVANT == static_cast<int>(rt::ExciterDifferentiator::levant), "");
+static_assert(SMC_EXCITER_FLOW_ORIFICE == static_cast<int>(rt::ExciterFlowLaw::orifice), "");
+static_assert(SMC_ISMC_BACKSTEPPING_NOT_SET_UP == static_cast<int>(rt::IsmcBacksteppingStatus::not_set_up), "");
+static_assert(SMC_ISMC_BACKSTEPPING_INVALID_MODE == static_cast<int>(rt::IsmcBacksteppingStatus::invalid_mode), "");
+static_assert(SMC_ISMC_BACKSTEPPING_INVALID_MODEL == static_cast<int>(rt::IsmcBacksteppingStatus::invalid_model), "");
+static_assert(SMC_ISMC_BACKSTEPPING_INVALID_SURFACE == static_cast<int>(rt::IsmcBacksteppingStatus::invalid_surface), "");
+static_assert(SMC_ISMC_BACKSTEPPING_INVALID_SWITCHING ==
+                  static_cast<int>(rt::IsmcBacksteppingStatus::invalid_switching), "");
+static_assert(SMC_ISMC_BACKSTEPPING_INVALID_BACKSTEPPING ==
+                  static_cast<int>(rt::IsmcBacksteppingStatus::invalid_backstepping), "");
+static_assert(SMC_ISMC_BACKSTEPPING_INVALID_DIFFERENTIATOR ==
+                  static_cast<int>(rt::IsmcBacksteppingStatus::invalid_differentiator), "");
+static_assert(SMC_ISMC_BACKSTEPPING_INVALID_SAMPLE_PERIOD ==
+                  static_cast<int>(rt::IsmcBacksteppingStatus::invalid_sample_period), "");
+static_assert(SMC_ISMC_BACKSTEPPING_INVALID_OUTPUT_LIMIT ==
+                  static_cast<int>(rt::IsmcBacksteppingStatus::invalid_output_limit), "");
+
 // ------------------------------------------------------------------------- handles
 
 constexpr std::uint64_t kDelaySmcMarker = 0x534d4344454c4159ULL;  // "SMCDELAY"
 constexpr std::uint64_t kPidMarker = 0x534d435049444354ULL;       // "SMCPIDCT"
 constexpr std::uint64_t kDiscreteSmcMarker = 0x534d434453534d43ULL;  // "SMCDSSMC"
 constexpr std::uint64_t kFrictionDriveMarker = 0x534d434652445256ULL;  // "SMCFRDRV"
+constexpr std::uint64_t kIsmcBacksteppingMarker = 0x534d434953424b53ULL;  // "SMCISBKS"
 
 bool has_marker(const double* storage, std::uint64_t marker) {
   std::uint64_t word = 0;
@@ -207,6 +231,39 @@ rt::FrictionDriveGains to_cpp(const smc_friction_drive_gains& g) {
   out.ki = g.ki;
   out.master_radius = g.master_radius;
   out.slave_radius = g.slave_radius;
+  out.ts = g.ts;
+  out.u_max = g.u_max;
+  return out;
+}
+
+rt::IsmcBacksteppingGains to_cpp(const smc_ismc_backstepping_gains& g) {
+  rt::IsmcBacksteppingGains out;
+  out.surface = static_cast<rt::ExciterSurface>(g.surface);
+  out.differentiator = static_cast<rt::ExciterDifferentiator>(g.differentiator);
+  out.flow_law = static_cast<rt::ExciterFlowLaw>(g.flow_law);
+  out.mass = g.mass;
+  out.damping = g.damping;
+  out.gravity = g.gravity;
+  out.area_1 = g.area_1;
+  out.area_2 = g.area_2;
+  out.volume_1 = g.volume_1;
+  out.volume_2 = g.volume_2;
+  out.bulk_modulus = g.bulk_modulus;
+  out.flow_gain = g.flow_gain;
+  out.supply_pressure = g.supply_pressure;
+  out.tank_pressure = g.tank_pressure;
+  out.n1 = g.n1;
+  out.n2 = g.n2;
+  out.lambda = g.lambda;
+  out.rho = g.rho;
+  out.phi = g.phi;
+  out.k_e = g.k_e;
+  out.k0 = g.k0;
+  out.phi0 = g.phi0;
+  out.alpha = g.alpha;
+  out.gamma = g.gamma;
+  out.tau_d = g.tau_d;
+  out.levant_l = g.levant_l;
   out.ts = g.ts;
   out.u_max = g.u_max;
   return out;
@@ -421,6 +478,62 @@ const char* smc_friction_drive_status_string(int status) {
     return "null_argument";
   }
   return rt::to_string(static_cast<rt::FrictionDriveStatus>(status));
+}
+
+int smc_ismc_backstepping_setup(smc_ismc_backstepping* controller, const smc_ismc_backstepping_gains* gains) {
+  if (controller == nullptr) {
+    return SMC_ISMC_BACKSTEPPING_NULL_ARGUMENT;
+  }
+  rt::IsmcBackstepping* c = construct<rt::IsmcBackstepping>(controller, kIsmcBacksteppingMarker);
+  if (gains == nullptr) {
+    return SMC_ISMC_BACKSTEPPING_NULL_ARGUMENT;
+  }
+  return static_cast<int>(c->setup(to_cpp(*gains)));
+}
+
+double smc_ismc_backstepping_step(smc_ismc_backstepping* controller, const double* x, const double* r) {
+  rt::IsmcBackstepping* c = object<rt::IsmcBackstepping>(controller, kIsmcBacksteppingMarker);
+  if (c == nullptr) {
+    return 0.0;
+  }
+  if (x == nullptr || r == nullptr) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return c->step({nan, nan, nan, nan}, {nan, nan, nan});  // a hold sample: 0 + fault
+  }
+  return c->step({x[0], x[1], x[2], x[3]}, {r[0], r[1], r[2]});
+}
+
+void smc_ismc_backstepping_reset(smc_ismc_backstepping* controller) {
+  if (rt::IsmcBackstepping* c = object<rt::IsmcBackstepping>(controller, kIsmcBacksteppingMarker)) {
+    c->reset();
+  }
+}
+
+int smc_ismc_backstepping_fault(const smc_ismc_backstepping* controller) {
+  const rt::IsmcBackstepping* c = object<rt::IsmcBackstepping>(controller, kIsmcBacksteppingMarker);
+  return c == nullptr || c->fault() ? 1 : 0;
+}
+
+double smc_ismc_backstepping_sliding_variable(const smc_ismc_backstepping* controller) {
+  const rt::IsmcBackstepping* c = object<rt::IsmcBackstepping>(controller, kIsmcBacksteppingMarker);
+  return c == nullptr ? 0.0 : c->sliding_variable();
+}
+
+double smc_ismc_backstepping_ideal_force(const smc_ismc_backstepping* controller) {
+  const rt::IsmcBackstepping* c = object<rt::IsmcBackstepping>(controller, kIsmcBacksteppingMarker);
+  return c == nullptr ? 0.0 : c->ideal_force();
+}
+
+double smc_ismc_backstepping_force_error(const smc_ismc_backstepping* controller) {
+  const rt::IsmcBackstepping* c = object<rt::IsmcBackstepping>(controller, kIsmcBacksteppingMarker);
+  return c == nullptr ? 0.0 : c->force_error();
+}
+
+const char* smc_ismc_backstepping_status_string(int status) {
+  if (status == SMC_ISMC_BACKSTEPPING_NULL_ARGUMENT) {
+    return "null_argument";
+  }
+  return rt::to_string(static_cast<rt::IsmcBacksteppingStatus>(status));
 }
 
 }  // extern "C"

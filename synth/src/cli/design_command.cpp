@@ -16,6 +16,7 @@
 #include "smc/synth/emit/report.hpp"
 #include "smc/synth/recipes/eha.hpp"
 #include "smc/synth/recipes/friction_drive.hpp"
+#include "smc/synth/recipes/hydraulic_exciter.hpp"
 #include "smc/synth/recipes/spray_boom.hpp"
 
 namespace smc::synth::cli {
@@ -77,6 +78,11 @@ RecipeDriver make_driver(const std::string& recipe, const std::string& path) {
     bind(d, std::make_shared<const recipes::FrictionDriveDesignSpec>(recipes::read_friction_drive_design(path)),
          &recipes::design_friction_drive, &recipes::choose_friction_drive_gains, &recipes::verify_friction_drive,
          &recipes::simulate_friction_drive);
+  } else if (recipe == "hydraulic_exciter") {
+    d.controller = "ismc_backstepping";
+    bind(d, std::make_shared<const recipes::ExciterDesignSpec>(recipes::read_hydraulic_exciter_design(path)),
+         &recipes::design_hydraulic_exciter, &recipes::choose_hydraulic_exciter_gains,
+         &recipes::verify_hydraulic_exciter, &recipes::simulate_hydraulic_exciter);
   } else {
     d.controller = "delay_smc";
     bind(d, std::make_shared<const recipes::SprayBoomDesignSpec>(recipes::read_spray_boom_design(path)),

@@ -276,6 +276,76 @@ int smc_friction_drive_fault(const smc_friction_drive* controller);
 double smc_friction_drive_integral(const smc_friction_drive* controller);
 const char* smc_friction_drive_status_string(int status);
 
+/* ISMC + nonstandard backstepping for a hydraulic exciter, seed 003
+ * (smc/runtime/ismc_backstepping.hpp): the ideal force u by integral sliding mode
+ * (s(0) = 0, boundary layer phi), the valve input uh = (a3 zdot + du/dt - k_e ee -
+ * k0 sat(ee/phi0)) / a4(sign), du/dt from the paper's atan differentiator or Levant's. */
+#define SMC_ISMC_BACKSTEPPING_STORAGE_DOUBLES 64
+
+enum {
+  SMC_EXCITER_SURFACE_INTEGRAL = 0,
+  SMC_EXCITER_SURFACE_CONVENTIONAL = 1,
+  SMC_EXCITER_DIFFERENTIATOR_ATAN = 0,
+  SMC_EXCITER_DIFFERENTIATOR_LEVANT = 1,
+  SMC_EXCITER_FLOW_PAPER_LINEAR = 0,
+  SMC_EXCITER_FLOW_ORIFICE = 1
+};
+
+typedef struct smc_ismc_backstepping_gains {
+  int surface;            /* SMC_EXCITER_SURFACE_* */
+  int differentiator;     /* SMC_EXCITER_DIFFERENTIATOR_* */
+  int flow_law;           /* SMC_EXCITER_FLOW_* */
+  double mass;            /* m [kg] */
+  double damping;         /* c [N s/m] */
+  double gravity;         /* g [m/s^2] */
+  double area_1;          /* A1 [m^2] */
+  double area_2;          /* A2 [m^2] */
+  double volume_1;        /* V01 [m^3] */
+  double volume_2;        /* V02 [m^3] */
+  double bulk_modulus;    /* beta [Pa] */
+  double flow_gain;       /* kv (linear law) or kv sqrt(Ps/2) (orifice law) */
+  double supply_pressure; /* Ps [Pa] */
+  double tank_pressure;   /* Pt [Pa] */
+  double n1, n2;          /* nominal error dynamics e'' = -n1 e - n2 e' */
+  double lambda;          /* conventional surface slope [1/s] */
+  double rho, phi;        /* switching gain [N], boundary layer [m/s] */
+  double k_e, k0, phi0;   /* backstepping: [1/s], [N/s], [N] */
+  double alpha, gamma, tau_d; /* atan differentiator */
+  double levant_l;        /* Levant's L [N/s^2] */
+  double ts;              /* sample period [s] */
+  double u_max;           /* |uh| limit */
+} smc_ismc_backstepping_gains;
+
+typedef struct smc_ismc_backstepping {
+  double storage_[SMC_ISMC_BACKSTEPPING_STORAGE_DOUBLES]; /* opaque */
+} smc_ismc_backstepping;
+
+/* Status codes of smc_ismc_backstepping_setup (the values of IsmcBacksteppingStatus). */
+enum {
+  SMC_ISMC_BACKSTEPPING_NULL_ARGUMENT = -1,
+  SMC_ISMC_BACKSTEPPING_OK = 0,
+  SMC_ISMC_BACKSTEPPING_NOT_SET_UP = 1,
+  SMC_ISMC_BACKSTEPPING_INVALID_MODE = 2,
+  SMC_ISMC_BACKSTEPPING_INVALID_MODEL = 3,
+  SMC_ISMC_BACKSTEPPING_INVALID_SURFACE = 4,
+  SMC_ISMC_BACKSTEPPING_INVALID_SWITCHING = 5,
+  SMC_ISMC_BACKSTEPPING_INVALID_BACKSTEPPING = 6,
+  SMC_ISMC_BACKSTEPPING_INVALID_DIFFERENTIATOR = 7,
+  SMC_ISMC_BACKSTEPPING_INVALID_SAMPLE_PERIOD = 8,
+  SMC_ISMC_BACKSTEPPING_INVALID_OUTPUT_LIMIT = 9
+};
+
+int smc_ismc_backstepping_setup(smc_ismc_backstepping* controller, const smc_ismc_backstepping_gains* gains);
+/* x = {z, zdot, P1, P2}, r = {xr, xr_dot, xr_ddot} (NULL gives 0 and the fault). */
+double smc_ismc_backstepping_step(smc_ismc_backstepping* controller, const double* x, const double* r);
+void smc_ismc_backstepping_reset(smc_ismc_backstepping* controller);
+int smc_ismc_backstepping_fault(const smc_ismc_backstepping* controller);
+/* s, the ideal force u and ee = F_h - u of the last valid sample; 0 if not set up. */
+double smc_ismc_backstepping_sliding_variable(const smc_ismc_backstepping* controller);
+double smc_ismc_backstepping_ideal_force(const smc_ismc_backstepping* controller);
+double smc_ismc_backstepping_force_error(const smc_ismc_backstepping* controller);
+const char* smc_ismc_backstepping_status_string(int status);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif
