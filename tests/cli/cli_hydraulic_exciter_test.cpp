@@ -62,11 +62,7 @@ TEST_F(ExciterDesign, PassesWithEveryCertificateAndTracksBothPaperProfiles) {
   EXPECT_NE(md.find("| offset-start | conventional |"), std::string::npos);
   EXPECT_NE(md.find("| bump | Levant RED |"), std::string::npos);
   EXPECT_NE(md.find("0 (ideal valve)"), std::string::npos);
-}
-
-TEST_F(ExciterDesign, ConventionalSmcShowsAReachingPhaseTheIsmcDoesNot) {
-  ASSERT_EQ(run_->exit_code, 0) << describe(*run_);
-  const std::string md = read_text(*dir_ + "/report.md");
+  // The conventional SMC with the same gains shows a reaching phase the ISMC does not.
   const auto row = [&](const std::string& prefix) {
     const auto p = md.find(prefix);
     EXPECT_NE(p, std::string::npos) << prefix;

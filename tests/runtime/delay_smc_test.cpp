@@ -21,6 +21,7 @@
 
 #include "smc/runtime/discrete_smc.hpp"
 #include "smc/runtime/friction_drive_control.hpp"
+#include "smc/runtime/ismc_backstepping.hpp"
 #include "smc/runtime/pid.hpp"
 #include "smc/runtime/scheduled_proportional.hpp"
 #include "smc/runtime/smc_runtime.h"
@@ -687,6 +688,50 @@ TEST(RuntimeAllocation, Seed002ControllerNeverAllocates) {
     }
     c.reset();
     smc_friction_drive_reset(&cc);
+  }
+  g_count_allocations = false;
+  EXPECT_TRUE(ok);
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+TEST(RuntimeAllocation, Seed003ControllerNeverAllocates) {
+  rt::IsmcBacksteppingGains g;
+  g.mass = 290.0;
+  g.damping = 1000.0;
+  g.gravity = 9.81;
+  g.area_1 = g.area_2 = 0.001311;
+  g.volume_1 = g.volume_2 = 3.3e-4;
+  g.bulk_modulus = 1.4e9;
+  g.flow_gain = 1e-9;
+  g.supply_pressure = 1e7;
+  g.n1 = 400.0;
+  g.n2 = 40.0;
+  g.lambda = 20.0;
+  g.rho = 500.0;
+  g.phi = 0.01;
+  g.k_e = 200.0;
+  g.k0 = 1e4;
+  g.phi0 = 300.0;
+  g.alpha = 3e4;
+  g.gamma = 0.05;
+  g.tau_d = 2e-3;
+  g.levant_l = 2e5;
+  g.ts = 1e-4;
+  g.u_max = 1.0;
+  double sum = 0.0;
+  bool ok = true;
+  g_allocations = 0;
+  g_count_allocations = true;
+  for (const auto d : {rt::ExciterDifferentiator::atan_smd, rt::ExciterDifferentiator::levant}) {
+    g.differentiator = d;
+    rt::IsmcBackstepping c;
+    ok = ok && c.setup(g) == rt::IsmcBacksteppingStatus::ok;
+    for (int k = 0; k < 10000; ++k) {
+      const double z = (k % 1000 == 999) ? kNaN : 1e-5 * k;
+      sum += c.step({z, 0.01, 5.2e6, 5.1e6}, {0.0, 0.0, 0.0});
+    }
+    c.reset();
   }
   g_count_allocations = false;
   EXPECT_TRUE(ok);

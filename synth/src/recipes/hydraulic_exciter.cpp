@@ -346,16 +346,17 @@ RecipeOutcome run(const ExciterDesignSpec& spec, const std::optional<emit::GainS
     certs.push_back(c);
   }
   {
+    // The force follows u through the feed-forward u̇ (not through k_e), so the binding delay
+    // between the sliding layer and the force is the valve's.
     const double s_loop = rho / (m * spec.phi);
-    const double limit = std::min(p.valve_lag > 0.0 ? 1.0 / p.valve_lag : HUGE_VAL, spec.k_e + k0_total / spec.phi0);
+    const double limit = p.valve_lag > 0.0 ? 1.0 / p.valve_lag : HUGE_VAL;
     Cert c;
-    c.name = "sliding-layer loop slower than the valve and the force loop";
-    c.method = "(a1 rho/phi) x " + num(spec.bandwidth_separation) + " <= min(1/tau_v, k_e + K0/phi0)";
+    c.name = "sliding-layer loop slower than the valve";
+    c.method = "(a1 rho/phi) x " + num(spec.bandwidth_separation) + " <= 1/tau_v";
     c.unit = "1/s";
     c.holds = s_loop * spec.bandwidth_separation <= limit;
     c.margin = limit / spec.bandwidth_separation - s_loop;
-    c.detail = "a1 rho/phi = " + num(s_loop) + " 1/s; 1/tau_v = " + num(p.valve_lag > 0.0 ? 1.0 / p.valve_lag : HUGE_VAL) +
-               ", k_e + K0/phi0 = " + num(spec.k_e + k0_total / spec.phi0) + " 1/s (widen phi or lower rho if it fails)";
+    c.detail = "a1 rho/phi = " + num(s_loop) + " 1/s, 1/tau_v = " + num(limit) + " 1/s (widen phi or lower rho if it fails)";
     certs.push_back(c);
   }
   {
@@ -429,7 +430,10 @@ RecipeOutcome run(const ExciterDesignSpec& spec, const std::optional<emit::GainS
                       num(env.force_rate) + " N/s, |u''| <= " + num(env.force_accel) + " N/s^2, a3|x2| <= " +
                       num(env.a3_velocity) + " N/s, feed-forward |uh| <= " + num(env.valve) + ".");
   for (const auto& c : certs) detail::add_certificate(out, c);
-  if (closed_loop && setup == runtime::IsmcBacksteppingStatus::ok) detail::verify_exciter_scenarios(spec, g, rep, out.failures);
+  if (closed_loop && setup == runtime::IsmcBacksteppingStatus::ok) {
+    const bool certified = out.failures.empty();
+    detail::verify_exciter_scenarios(spec, g, rep, out.failures, certified);
+  }
   detail::conclude(out);
   return out;
 }

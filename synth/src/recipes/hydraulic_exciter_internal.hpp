@@ -13,8 +13,9 @@ namespace smc::synth::recipes::detail {
 std::vector<std::map<std::string, double>> exciter_box_vertices(const ExciterDesignSpec& spec);
 
 /// Scenarios, the conventional-SMC and differentiator comparisons, the valve-lag study and
-/// the box's vertices (step 7); fills the report and appends failures.
+/// the box's vertices (step 7); fills the report and appends failures. `studies` = false
+/// skips the comparisons (a design already refused by a certificate).
 void verify_exciter_scenarios(const ExciterDesignSpec& spec, const runtime::IsmcBacksteppingGains& gains,
-                              emit::Report& report, std::vector<std::string>& failures);
+                              emit::Report& report, std::vector<std::string>& failures, bool studies);
 
 }  // namespace smc::synth::recipes::detail

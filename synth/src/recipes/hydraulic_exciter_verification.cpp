@@ -126,7 +126,7 @@ std::string unit_of(const std::string& m) {
 namespace detail {
 
 void verify_exciter_scenarios(const ExciterDesignSpec& spec, const runtime::IsmcBacksteppingGains& gains,
-                              emit::Report& report, std::vector<std::string>& failures) {
+                              emit::Report& report, std::vector<std::string>& failures, bool studies) {
   emit::Table reaching;
   reaching.caption = "Integral vs conventional sliding surface (same rho, phi; lambda = " + num(gains.lambda) +
                      " 1/s): the ISMC has no reaching phase";
@@ -174,6 +174,7 @@ void verify_exciter_scenarios(const ExciterDesignSpec& spec, const runtime::Ismc
                                  {column_series(ts, "u_dot_fd", "backward difference"), column_series(ts, "u_dot", "differentiator")}));
     report.scenarios.push_back(std::move(rs));
 
+    if (!studies) continue;
     if (sc.compare_conventional) {
       auto conv = gains;
       conv.surface = runtime::ExciterSurface::conventional;
@@ -204,8 +205,8 @@ void verify_exciter_scenarios(const ExciterDesignSpec& spec, const runtime::Ismc
     }
   }
   if (!reaching.rows.empty()) report.comparisons.push_back(reaching);
-  report.comparisons.push_back(diffs);
-  report.comparisons.push_back(lag);
+  if (!diffs.rows.empty()) report.comparisons.push_back(diffs);
+  if (!lag.rows.empty()) report.comparisons.push_back(lag);
 
   // The box's vertices on the first scenario.
   if (!spec.vertices) return;

@@ -18,7 +18,7 @@
 //     h = sup|u̇| < απ/2, or Levant's L > sup|ü| (L = margin × sup|ü| when not given).
 //  6. Checks: Hurwitz error dynamics; the sampled layers (a1 ρ/φ)·Ts < 1 and
 //     (k_e + K0/φ0)·Ts < 1; the valve lag τv k_e ≤ 0.2; the s-layer loop (gain a1 ρ/φ)
-//     slower than the valve and the force loop by `bandwidth_separation` (2: with φ = 5 mm/s
+//     slower than the valve by `bandwidth_separation` (2: with φ = 5 mm/s
 //     and ρ from a ±10 % box the loops interact and s oscillates); the feed-forward valve opening along
 //     the profiles within u_max (saturation voids the ISMC guarantee); the chamber volumes
 //     stay positive along the stroke.
@@ -93,7 +93,7 @@ struct ExciterDesignSpec {
   std::vector<verify::Requirement> requirements;
   double transient_window = 0.1;   ///< [s] around profile breakpoints excluded from force-error metrics
   double valve_lag_ratio_max = 0.2;  ///< τv k_e ≤ this
-  double bandwidth_separation = 2.0;  ///< a1 ρ/φ × this ≤ min(1/τv, k_e + K0/φ0)
+  double bandwidth_separation = 2.0;  ///< a1 ρ/φ × this ≤ 1/τv
   // verification
   std::vector<ExciterScenarioSpec> scenarios;
 };
