@@ -16,18 +16,14 @@ namespace {
 using smc::cli_test::describe;
 using smc::cli_test::expect_usage_error;
 using smc::cli_test::make_temp_dir;
+using smc::cli_test::metric;
 using smc::cli_test::read_text;
+using smc::cli_test::report_of;
 using smc::cli_test::run_synth;
 using smc::cli_test::text_with;
 using smc::cli_test::write_text;
 
 const std::string kExample = std::string(SMCSYNTH_SOURCE_DIR) + "/examples/hydraulic_exciter.toml";
-
-nlohmann::json report_of(const std::string& dir) { return nlohmann::json::parse(read_text(dir + "/report.json")); }
-
-double metric(const nlohmann::json& scenario, const std::string& name) {
-  return scenario.at("metrics").at(name).at("value").get<double>();
-}
 
 struct ExciterExample {
   static std::string path() { return kExample; }

@@ -11,6 +11,14 @@
 
 namespace smc::cli_test {
 
+/// DIR/report.json of a `synth design` run.
+inline nlohmann::json report_of(const std::string& dir) { return nlohmann::json::parse(read_text(dir + "/report.json")); }
+
+/// The value of a scenario's metric in report.json.
+inline double metric(const nlohmann::json& scenario, const std::string& name) {
+  return scenario.at("metrics").at(name).at("value").get<double>();
+}
+
 /// The whole of stdout must be one JSON document (nlohmann rejects trailing text).
 inline nlohmann::json parse_stdout(const Run& r) {
   try {

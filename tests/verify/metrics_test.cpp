@@ -280,6 +280,16 @@ TEST(Requirements, ParseAndCheckAgainstAMetricTable) {
   EXPECT_NE(bad.summary().find("0/1"), std::string::npos);
   EXPECT_THROW((void)check_requirements({Requirement::parse("settling <= 1")}, table),
                std::invalid_argument);
+  // A metric the run did not produce: a failing NaN check, or no check.
+  const std::vector<Requirement> two = {Requirement::parse("settling <= 1"), Requirement::parse("rise_time <= 0.5")};
+  const RequirementReport failed = check_requirements(two, table, MissingMetric::fail);
+  ASSERT_EQ(failed.checks.size(), 2U);
+  EXPECT_FALSE(failed.checks[0].holds);
+  EXPECT_TRUE(std::isnan(failed.checks[0].value));
+  EXPECT_TRUE(failed.checks[1].holds);
+  const RequirementReport skipped = check_requirements(two, table, MissingMetric::skip);
+  ASSERT_EQ(skipped.checks.size(), 1U);
+  EXPECT_EQ(skipped.checks[0].requirement.metric, "rise_time");
 }
 
 }  // namespace

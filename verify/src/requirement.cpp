@@ -107,11 +107,15 @@ std::string RequirementReport::summary() const {
 }
 
 RequirementReport check_requirements(const std::vector<Requirement>& requirements,
-                                     const MetricTable& metrics) {
+                                     const MetricTable& metrics, MissingMetric missing) {
   RequirementReport report;
   for (const auto& r : requirements) {
     r.validate();
-    report.checks.push_back(check_requirement(r, metrics.value(r.metric)));
+    if (metrics.contains(r.metric) || missing == MissingMetric::error) {
+      report.checks.push_back(check_requirement(r, metrics.value(r.metric)));
+    } else if (missing == MissingMetric::fail) {
+      report.checks.push_back(check_requirement(r, std::numeric_limits<double>::quiet_NaN()));
+    }
   }
   return report;
 }

@@ -206,21 +206,14 @@ const std::vector<verify::Requirement>& requirements_for(const EhaDesignSpec& sp
   return sc.has_checks ? sc.checks : spec.requirements;
 }
 
-/// The scenario's requirement checks on `table`. A requirement on a metric the run did not
-/// produce (e.g. tail_error_ratio_to_spc without a baseline, or a baseline run that failed)
-/// fails with a NaN value when `missing_fails`, and is skipped otherwise (the box samples,
-/// which run the SMC alone).
+/// The scenario's requirement checks on `table`; a missing metric (e.g.
+/// tail_error_ratio_to_spc without a baseline, or a baseline run that failed) fails when
+/// `missing_fails` and is skipped otherwise (the box samples, which run the SMC alone).
 std::vector<verify::RequirementCheck> checks_for(const EhaDesignSpec& spec, const EhaScenarioSpec& sc,
                                                  const verify::MetricTable& table, bool missing_fails) {
-  std::vector<verify::RequirementCheck> out;
-  for (const auto& req : requirements_for(spec, sc)) {
-    if (table.contains(req.metric)) {
-      out.push_back(verify::check_requirement(req, table.value(req.metric)));
-    } else if (missing_fails) {
-      out.push_back(verify::check_requirement(req, std::numeric_limits<double>::quiet_NaN()));
-    }
-  }
-  return out;
+  return verify::check_requirements(requirements_for(spec, sc), table,
+                                    missing_fails ? verify::MissingMetric::fail : verify::MissingMetric::skip)
+      .checks;
 }
 
 }  // namespace
@@ -257,10 +250,7 @@ void verify_eha_scenarios(const EhaDesignSpec& spec, const runtime::DiscreteSmcG
       }
     }
     for (const auto& [name, value] : smc.table.entries) rs.metrics.push_back({name, value, unit_of(name)});
-    for (const auto& c : checks_for(spec, sc, smc.table, true)) {
-      rs.requirements.push_back(emit::Requirement::from(c, unit_of(c.requirement.metric)));
-      if (!c.holds) failures.push_back("scenario " + sc.name + ": requirement fails: " + c.summary());
-    }
+    detail::record_requirement_checks(rs, checks_for(spec, sc, smc.table, true), &unit_of, failures);
     const auto& ts = smc.result.series;
     std::vector<double> err(ts.size());
     for (std::size_t k = 0; k < ts.size(); ++k) err[k] = ts.reference[k] - ts.output[k];

@@ -197,12 +197,9 @@ void verify_friction_drive_scenarios(const FrictionDriveDesignSpec& spec, const 
     const RunFigures f = figures(r.series, q, gains, sc.desired_speed, sc.torque, spec.settling_band);
     const verify::MetricTable table = metric_table(f);
     for (const auto& [name, value] : table.entries) rs.metrics.push_back({name, value, unit_of(name)});
-    const auto& reqs = sc.has_checks ? sc.checks : spec.requirements;
-    for (const auto& req : reqs) {
-      const auto c = verify::check_requirement(req, table.contains(req.metric) ? table.value(req.metric) : kNaN);
-      rs.requirements.push_back(emit::Requirement::from(c, unit_of(req.metric)));
-      if (!c.holds) failures.push_back("scenario " + sc.name + ": requirement fails: " + c.summary());
-    }
+    const auto checks =
+        verify::check_requirements(sc.has_checks ? sc.checks : spec.requirements, table, verify::MissingMetric::fail);
+    record_requirement_checks(rs, checks.checks, &unit_of, failures);
     if (f.has_lyapunov && sc.torque == 0.0 && !sc.kick_time) {
       const bool holds = f.lyapunov_check.holds(spec.lyapunov_tolerance);
       rs.requirements.push_back(emit::Requirement::check("lyapunov_rise (Thm " + std::string(kinematic(gains.law) ? "1" : "2") + ")",

@@ -153,11 +153,9 @@ void verify_exciter_scenarios(const ExciterDesignSpec& spec, const runtime::Ismc
     }
     const verify::MetricTable table = metrics_of(spec, sc, r.series, gains.phi);
     for (const auto& [name, value] : table.entries) rs.metrics.push_back({name, value, unit_of(name)});
-    for (const auto& req : sc.has_checks ? sc.checks : spec.requirements) {
-      const auto c = verify::check_requirement(req, table.contains(req.metric) ? table.value(req.metric) : kNaN);
-      rs.requirements.push_back(emit::Requirement::from(c, unit_of(req.metric)));
-      if (!c.holds) failures.push_back("scenario " + sc.name + ": requirement fails: " + c.summary());
-    }
+    const auto checks =
+        verify::check_requirements(sc.has_checks ? sc.checks : spec.requirements, table, verify::MissingMetric::fail);
+    record_requirement_checks(rs, checks.checks, &unit_of, failures);
     const auto& ts = r.series;
     std::vector<double> err(ts.size()), phi_hi(ts.size(), gains.phi), phi_lo(ts.size(), -gains.phi);
     for (std::size_t k = 0; k < ts.size(); ++k) err[k] = ts.states[0][k] - ts.column("xr")->at(k);
@@ -234,8 +232,9 @@ void verify_exciter_scenarios(const ExciterDesignSpec& spec, const runtime::Ismc
       row.max_error = vt.value("max_error");
       row.rms_error = vt.value("rms_error");
       row.valve = vt.value("max_valve_input");
-      for (const auto& req : sc.has_checks ? sc.checks : spec.requirements) {
-        const auto c = verify::check_requirement(req, vt.contains(req.metric) ? vt.value(req.metric) : kNaN);
+      const auto checks =
+          verify::check_requirements(sc.has_checks ? sc.checks : spec.requirements, vt, verify::MissingMetric::fail);
+      for (const auto& c : checks.checks) {
         if (!c.holds && row.holds) {
           row.holds = false;
           row.why = c.summary();

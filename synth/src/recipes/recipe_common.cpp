@@ -18,6 +18,14 @@ void add_certificate(RecipeOutcome& out, const Cert& c) {
   if (!c.holds) out.failures.push_back("certificate fails: " + c.name + " (" + c.detail + ")");
 }
 
+void record_requirement_checks(emit::Scenario& scenario, const std::vector<verify::RequirementCheck>& checks,
+                               std::string (*unit_of)(const std::string&), std::vector<std::string>& failures) {
+  for (const auto& c : checks) {
+    scenario.requirements.push_back(emit::Requirement::from(c, unit_of(c.requirement.metric)));
+    if (!c.holds) failures.push_back("scenario " + scenario.name + ": requirement fails: " + c.summary());
+  }
+}
+
 void stamp_provenance(RecipeOutcome& out, const std::string& design_path, const std::string& design_sha256,
                       const std::string& system, const std::string& recipe_description) {
   emit::GainSet& gs = out.gains;

@@ -40,6 +40,11 @@ void conclude(RecipeOutcome& out);
 std::vector<verify::Requirement> read_requirement_checks(const design::TomlDocument& doc,
                                                          const design::TomlSection& section, const std::string& path);
 
+/// The checks (verify::check_requirements) into the report's scenario (with the unit `unit_of(metric)`), each failing one
+/// also into `failures` as "scenario <name>: requirement fails: …".
+void record_requirement_checks(emit::Scenario& scenario, const std::vector<verify::RequirementCheck>& checks,
+                               std::string (*unit_of)(const std::string&), std::vector<std::string>& failures);
+
 /// A time series column (× scale) as a plot series; empty if the column does not exist.
 emit::Series column_series(const verify::TimeSeries& ts, const std::string& column, const std::string& label,
                            double scale = 1.0);

@@ -43,8 +43,15 @@ struct RequirementReport {
   std::string summary() const;
 };
 
-/// Looks every requirement's metric up in the table (unknown names throw).
+/// What check_requirements does with a requirement whose metric the table lacks.
+enum class MissingMetric {
+  error,  ///< throw std::invalid_argument naming it (a misspelt metric)
+  fail,   ///< a failing check with value NaN (the run did not produce it)
+  skip,   ///< no check (the metric does not apply to this run)
+};
+
+/// Looks every requirement's metric up in the table; a missing one as `missing` says.
 RequirementReport check_requirements(const std::vector<Requirement>& requirements,
-                                     const MetricTable& metrics);
+                                     const MetricTable& metrics, MissingMetric missing = MissingMetric::error);
 
 }  // namespace smc::verify
