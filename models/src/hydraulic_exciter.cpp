@@ -68,12 +68,6 @@ double HydraulicExciterParameters::orifice_gain() const noexcept {
 }
 double HydraulicExciterParameters::chamber_volume_1(double z) const noexcept { return volume_1 + area_1 * z; }
 double HydraulicExciterParameters::chamber_volume_2(double z) const noexcept { return volume_2 - area_2 * z; }
-double HydraulicExciterParameters::usable_stroke_up(double fraction) const noexcept {
-  return (1.0 - fraction) * volume_2 / area_2;
-}
-double HydraulicExciterParameters::usable_stroke_down(double fraction) const noexcept {
-  return (1.0 - fraction) * volume_1 / area_1;
-}
 double HydraulicExciterParameters::hydraulic_frequency() const noexcept {
   return std::sqrt(bulk_modulus * (area_1 * area_1 / volume_1 + area_2 * area_2 / volume_2) / mass);
 }

@@ -68,9 +68,6 @@ struct HydraulicExciterParameters {
   /// Chamber volumes at position z [m]: V1 = V01 + A1 z, V2 = V02 − A2 z.
   double chamber_volume_1(double position) const noexcept;
   double chamber_volume_2(double position) const noexcept;
-  /// Stroke [m] over which both chambers keep at least `fraction` of their volume at z = 0.
-  double usable_stroke_up(double fraction) const noexcept;
-  double usable_stroke_down(double fraction) const noexcept;
   /// Hydraulic natural frequency √(β (A1²/V1 + A2²/V2)/m) at z = 0 [rad/s].
   double hydraulic_frequency() const noexcept;
 };
