@@ -14,6 +14,7 @@
 
 #include "smc/runtime/delay_smc.hpp"
 #include "smc/runtime/discrete_smc.hpp"
+#include "smc/runtime/electropneumatic_smc.hpp"
 #include "smc/runtime/friction_drive_control.hpp"
 #include "smc/runtime/ismc_backstepping.hpp"
 #include "smc/runtime/numeric.hpp"
@@ -147,11 +148,25 @@ static_assert(SMC_ISMC_BACKSTEPPING_INVALID_OUTPUT_LIMIT ==
 
 // ------------------------------------------------------------------------- handles
 
+static_assert(sizeof(double) + sizeof(rt::ElectropneumaticSmc) <= sizeof(smc_electropneumatic),
+              "SMC_ELECTROPNEUMATIC_STORAGE_DOUBLES is too small for smc::runtime::ElectropneumaticSmc");
+static_assert(alignof(rt::ElectropneumaticSmc) <= alignof(double) &&
+                  std::is_trivially_destructible<rt::ElectropneumaticSmc>::value, "");
+static_assert(SMC_PNEUMATIC_LAW_ADAPTIVE_SMC == static_cast<int>(rt::PneumaticLaw::adaptive_smc), "");
+static_assert(SMC_ELECTROPNEUMATIC_NOT_SET_UP == static_cast<int>(rt::ElectropneumaticSmcStatus::not_set_up), "");
+static_assert(SMC_ELECTROPNEUMATIC_INVALID_FLOW_MODEL ==
+                  static_cast<int>(rt::ElectropneumaticSmcStatus::invalid_flow_model), "");
+static_assert(SMC_ELECTROPNEUMATIC_INVALID_ADAPTATION ==
+                  static_cast<int>(rt::ElectropneumaticSmcStatus::invalid_adaptation), "");
+static_assert(SMC_ELECTROPNEUMATIC_INVALID_OUTPUT_LIMIT ==
+                  static_cast<int>(rt::ElectropneumaticSmcStatus::invalid_output_limit), "");
+
 constexpr std::uint64_t kDelaySmcMarker = 0x534d4344454c4159ULL;  // "SMCDELAY"
 constexpr std::uint64_t kPidMarker = 0x534d435049444354ULL;       // "SMCPIDCT"
 constexpr std::uint64_t kDiscreteSmcMarker = 0x534d434453534d43ULL;  // "SMCDSSMC"
 constexpr std::uint64_t kFrictionDriveMarker = 0x534d434652445256ULL;  // "SMCFRDRV"
 constexpr std::uint64_t kIsmcBacksteppingMarker = 0x534d434953424b53ULL;  // "SMCISBKS"
+constexpr std::uint64_t kElectropneumaticMarker = 0x534d43454c504e4dULL;  // "SMCELPNM"
 
 bool has_marker(const double* storage, std::uint64_t marker) {
   std::uint64_t word = 0;
@@ -231,6 +246,87 @@ rt::FrictionDriveGains to_cpp(const smc_friction_drive_gains& g) {
   out.ki = g.ki;
   out.master_radius = g.master_radius;
   out.slave_radius = g.slave_radius;
+  out.ts = g.ts;
+  out.u_max = g.u_max;
+  return out;
+}
+
+rt::ElectropneumaticSmcGains to_cpp(const smc_electropneumatic_gains& g) {
+  rt::ElectropneumaticSmcGains out;
+  out.law = static_cast<rt::PneumaticLaw>(g.law);
+  out.mass = g.mass;
+  out.area_p = g.area_p;
+  out.area_n = g.area_n;
+  out.dead_volume_p = g.dead_volume_p;
+  out.dead_volume_n = g.dead_volume_n;
+  out.stroke = g.stroke;
+  out.polytropic_index = g.polytropic_index;
+  out.gas_constant = g.gas_constant;
+  out.temperature = g.temperature;
+  out.viscous_friction = g.viscous_friction;
+  out.atmospheric_pressure = g.atmospheric_pressure;
+  out.pressure_center = g.pressure_center;
+  out.pressure_half_range = g.pressure_half_range;
+  out.psi_min = g.psi_min;
+  out.flow_p.phi[0] = g.flow_p_phi_0;
+  out.flow_p.phi[1] = g.flow_p_phi_1;
+  out.flow_p.phi[2] = g.flow_p_phi_2;
+  out.flow_p.phi[3] = g.flow_p_phi_3;
+  out.flow_p.phi[4] = g.flow_p_phi_4;
+  out.flow_p.phi[5] = g.flow_p_phi_5;
+  out.flow_p.psi_fill[0] = g.flow_p_psi_fill_0;
+  out.flow_p.psi_fill[1] = g.flow_p_psi_fill_1;
+  out.flow_p.psi_fill[2] = g.flow_p_psi_fill_2;
+  out.flow_p.psi_fill[3] = g.flow_p_psi_fill_3;
+  out.flow_p.psi_fill[4] = g.flow_p_psi_fill_4;
+  out.flow_p.psi_fill[5] = g.flow_p_psi_fill_5;
+  out.flow_p.psi_exhaust[0] = g.flow_p_psi_exhaust_0;
+  out.flow_p.psi_exhaust[1] = g.flow_p_psi_exhaust_1;
+  out.flow_p.psi_exhaust[2] = g.flow_p_psi_exhaust_2;
+  out.flow_p.psi_exhaust[3] = g.flow_p_psi_exhaust_3;
+  out.flow_p.psi_exhaust[4] = g.flow_p_psi_exhaust_4;
+  out.flow_p.psi_exhaust[5] = g.flow_p_psi_exhaust_5;
+  out.flow_n.phi[0] = g.flow_n_phi_0;
+  out.flow_n.phi[1] = g.flow_n_phi_1;
+  out.flow_n.phi[2] = g.flow_n_phi_2;
+  out.flow_n.phi[3] = g.flow_n_phi_3;
+  out.flow_n.phi[4] = g.flow_n_phi_4;
+  out.flow_n.phi[5] = g.flow_n_phi_5;
+  out.flow_n.psi_fill[0] = g.flow_n_psi_fill_0;
+  out.flow_n.psi_fill[1] = g.flow_n_psi_fill_1;
+  out.flow_n.psi_fill[2] = g.flow_n_psi_fill_2;
+  out.flow_n.psi_fill[3] = g.flow_n_psi_fill_3;
+  out.flow_n.psi_fill[4] = g.flow_n_psi_fill_4;
+  out.flow_n.psi_fill[5] = g.flow_n_psi_fill_5;
+  out.flow_n.psi_exhaust[0] = g.flow_n_psi_exhaust_0;
+  out.flow_n.psi_exhaust[1] = g.flow_n_psi_exhaust_1;
+  out.flow_n.psi_exhaust[2] = g.flow_n_psi_exhaust_2;
+  out.flow_n.psi_exhaust[3] = g.flow_n_psi_exhaust_3;
+  out.flow_n.psi_exhaust[4] = g.flow_n_psi_exhaust_4;
+  out.flow_n.psi_exhaust[5] = g.flow_n_psi_exhaust_5;
+  out.c1 = g.c1;
+  out.c2 = g.c2;
+  out.eta1 = g.eta1;
+  out.eta2 = g.eta2;
+  out.layer1 = g.layer1;
+  out.layer2 = g.layer2;
+  out.kp1 = g.kp1;
+  out.kd1 = g.kd1;
+  out.kp2 = g.kp2;
+  out.kd2 = g.kd2;
+  out.gamma_kp1 = g.gamma_kp1;
+  out.gamma_kd1 = g.gamma_kd1;
+  out.gamma_kp2 = g.gamma_kp2;
+  out.gamma_kd2 = g.gamma_kd2;
+  out.theta_bound1 = g.theta_bound1;
+  out.theta_bound2 = g.theta_bound2;
+  out.gamma_c1 = g.gamma_c1;
+  out.gamma_c2 = g.gamma_c2;
+  out.c1_min = g.c1_min;
+  out.c1_max = g.c1_max;
+  out.c2_min = g.c2_min;
+  out.c2_max = g.c2_max;
+  out.sdot_filter = g.sdot_filter;
   out.ts = g.ts;
   out.u_max = g.u_max;
   return out;
@@ -534,6 +630,67 @@ const char* smc_ismc_backstepping_status_string(int status) {
     return "null_argument";
   }
   return rt::to_string(static_cast<rt::IsmcBacksteppingStatus>(status));
+}
+
+int smc_electropneumatic_setup(smc_electropneumatic* controller, const smc_electropneumatic_gains* gains) {
+  if (controller == nullptr) {
+    return SMC_ELECTROPNEUMATIC_NULL_ARGUMENT;
+  }
+  rt::ElectropneumaticSmc* c = construct<rt::ElectropneumaticSmc>(controller, kElectropneumaticMarker);
+  if (gains == nullptr) {
+    return SMC_ELECTROPNEUMATIC_NULL_ARGUMENT;
+  }
+  return static_cast<int>(c->setup(to_cpp(*gains)));
+}
+
+void smc_electropneumatic_step(smc_electropneumatic* controller, const double* x, const double* r, double* u) {
+  if (u == nullptr) {
+    return;
+  }
+  u[0] = u[1] = 0.0;
+  rt::ElectropneumaticSmc* c = object<rt::ElectropneumaticSmc>(controller, kElectropneumaticMarker);
+  if (c == nullptr) {
+    return;
+  }
+  rt::PneumaticCommand out{0.0, 0.0};
+  if (x == nullptr || r == nullptr) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    out = c->step({nan, nan, nan, nan}, {nan, nan, nan, nan, nan, nan});  // a hold sample: 0 + fault
+  } else {
+    out = c->step({x[0], x[1], x[2], x[3]}, {r[0], r[1], r[2], r[3], r[4], r[5]});
+  }
+  u[0] = out.u_p;
+  u[1] = out.u_n;
+}
+
+void smc_electropneumatic_reset(smc_electropneumatic* controller) {
+  if (rt::ElectropneumaticSmc* c = object<rt::ElectropneumaticSmc>(controller, kElectropneumaticMarker)) {
+    c->reset();
+  }
+}
+
+int smc_electropneumatic_fault(const smc_electropneumatic* controller) {
+  const rt::ElectropneumaticSmc* c = object<rt::ElectropneumaticSmc>(controller, kElectropneumaticMarker);
+  return c == nullptr || c->fault() ? 1 : 0;
+}
+
+void smc_electropneumatic_adapted(const smc_electropneumatic* controller, double* out6) {
+  if (out6 == nullptr) {
+    return;
+  }
+  const rt::ElectropneumaticSmc* c = object<rt::ElectropneumaticSmc>(controller, kElectropneumaticMarker);
+  const double values[6] = {c ? c->kp1() : 0.0, c ? c->kd1() : 0.0,    c ? c->kp2() : 0.0,
+                            c ? c->kd2() : 0.0, c ? c->c1_hat() : 0.0, c ? c->c2_hat() : 0.0};
+  for (int i = 0; i < 6; ++i) {
+    out6[i] = values[i];
+  }
+}
+
+const char* smc_electropneumatic_status_string(int status) {
+  if (status == SMC_ELECTROPNEUMATIC_NULL_ARGUMENT) {
+    return "null_argument";
+  }
+  return rt::to_string(static_cast<rt::ElectropneumaticSmcStatus>(status));
 }
 
 }  // extern "C"

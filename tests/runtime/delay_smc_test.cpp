@@ -22,6 +22,9 @@
 #include "smc/runtime/discrete_smc.hpp"
 #include "smc/runtime/friction_drive_control.hpp"
 #include "smc/runtime/ismc_backstepping.hpp"
+#include "smc/runtime/electropneumatic_smc.hpp"
+#include "smc/runtime/reference_filter.hpp"
+#include "electropneumatic_fixture.hpp"
 #include "smc/runtime/pid.hpp"
 #include "smc/runtime/scheduled_proportional.hpp"
 #include "smc/runtime/smc_runtime.h"
@@ -730,6 +733,32 @@ TEST(RuntimeAllocation, Seed003ControllerNeverAllocates) {
     for (int k = 0; k < 10000; ++k) {
       const double z = (k % 1000 == 999) ? kNaN : 1e-5 * k;
       sum += c.step({z, 0.01, 5.2e6, 5.1e6}, {0.0, 0.0, 0.0});
+    }
+    c.reset();
+  }
+  g_count_allocations = false;
+  EXPECT_TRUE(ok);
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+TEST(RuntimeAllocation, Seed004ControllerAndReferencesNeverAllocate) {
+  double sum = 0.0;
+  bool ok = true;
+  g_allocations = 0;
+  g_count_allocations = true;
+  for (const auto law : {rt::PneumaticLaw::classic_smc, rt::PneumaticLaw::adaptive_smc}) {
+    rt::ElectropneumaticSmc c;
+    rt::LagCascadeReference position, pressure;
+    ok = ok && c.setup(smc_test::electropneumatic_gains(law)) == rt::ElectropneumaticSmcStatus::ok;
+    ok = ok && position.setup(4, 60.0, 1e-3) && pressure.setup(2, 30.0, 1e-3);
+    for (int k = 0; k < 10000; ++k) {
+      const double y = (k % 1000 == 999) ? kNaN : 1e-5 * k;
+      const rt::ReferenceSample r = position.step(0.1 * std::sin(1e-3 * k));
+      const rt::ReferenceSample p = pressure.step(3e5);
+      const rt::PneumaticCommand u =
+          c.step({y, 0.01, 3e5, 3.4e5}, {r.value, r.rate, r.acceleration, r.jerk, p.value, p.rate});
+      sum += u.u_p + u.u_n;
     }
     c.reset();
   }

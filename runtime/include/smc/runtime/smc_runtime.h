@@ -346,6 +346,77 @@ double smc_ismc_backstepping_ideal_force(const smc_ismc_backstepping* controller
 double smc_ismc_backstepping_force_error(const smc_ismc_backstepping* controller);
 const char* smc_ismc_backstepping_status_string(int status);
 
+/* MIMO SMC of an electropneumatic actuator, seed 004 (smc/runtime/electropneumatic_smc.hpp):
+ * position y and chamber-P pressure p_P by two servo-distributors; the classic SMC (eta sign(s))
+ * or the adaptive SMC with moving surface (adapted c1, c2 and PD gains with projection).
+ * G^-1 is applied in flow space with degree-5 polynomial flow models
+ * q = phi(p) + psi(p, sign u) u in xi = (p - pressure_center)/pressure_half_range (scalar
+ * fields, ascending powers, so that a positional initialiser needs no nested braces). */
+#define SMC_ELECTROPNEUMATIC_STORAGE_DOUBLES 192
+
+enum { SMC_PNEUMATIC_LAW_CLASSIC_SMC = 0, SMC_PNEUMATIC_LAW_ADAPTIVE_SMC = 1 };
+
+typedef struct smc_electropneumatic_gains {
+  int law;                      /* SMC_PNEUMATIC_LAW_* */
+  double mass;                  /* M [kg] */
+  double area_p, area_n;        /* S_P, S_N [m^2] */
+  double dead_volume_p, dead_volume_n; /* V_DP, V_DN [m^3] */
+  double stroke;                /* l [m] */
+  double polytropic_index;      /* k */
+  double gas_constant;          /* r [J/(kg K)] */
+  double temperature;           /* T_s [K] */
+  double viscous_friction;      /* b_v [N s/m] */
+  double atmospheric_pressure;  /* P_E [Pa] */
+  double pressure_center, pressure_half_range; /* polynomial variable [Pa] */
+  double psi_min;               /* floor of psi [kg/s] */
+  double flow_p_phi_0, flow_p_phi_1, flow_p_phi_2, flow_p_phi_3, flow_p_phi_4, flow_p_phi_5; /* chamber P: phi(p) [kg/s], xi^0..xi^5 */
+  double flow_p_psi_fill_0, flow_p_psi_fill_1, flow_p_psi_fill_2, flow_p_psi_fill_3, flow_p_psi_fill_4, flow_p_psi_fill_5; /* chamber P: psi(p, +) [kg/s per unit opening], xi^0..xi^5 */
+  double flow_p_psi_exhaust_0, flow_p_psi_exhaust_1, flow_p_psi_exhaust_2, flow_p_psi_exhaust_3, flow_p_psi_exhaust_4, flow_p_psi_exhaust_5; /* chamber P: psi(p, -), xi^0..xi^5 */
+  double flow_n_phi_0, flow_n_phi_1, flow_n_phi_2, flow_n_phi_3, flow_n_phi_4, flow_n_phi_5; /* chamber N: phi(p) [kg/s], xi^0..xi^5 */
+  double flow_n_psi_fill_0, flow_n_psi_fill_1, flow_n_psi_fill_2, flow_n_psi_fill_3, flow_n_psi_fill_4, flow_n_psi_fill_5; /* chamber N: psi(p, +) [kg/s per unit opening], xi^0..xi^5 */
+  double flow_n_psi_exhaust_0, flow_n_psi_exhaust_1, flow_n_psi_exhaust_2, flow_n_psi_exhaust_3, flow_n_psi_exhaust_4, flow_n_psi_exhaust_5; /* chamber N: psi(p, -), xi^0..xi^5 */
+  double c1, c2;                /* surface s1 = c1 e + c2 de/dt + d2e/dt2 */
+  double eta1, eta2;            /* switching gains [m/s^3], [Pa/s] */
+  double layer1, layer2;        /* boundary layers (0: sign) */
+  double kp1, kd1, kp2, kd2;    /* initial adaptive PD gains */
+  double gamma_kp1, gamma_kd1, gamma_kp2, gamma_kd2;
+  double theta_bound1, theta_bound2; /* projection radii */
+  double gamma_c1, gamma_c2;    /* surface adaptation gains */
+  double c1_min, c1_max, c2_min, c2_max;
+  double sdot_filter;           /* time constant of the s-rate filter [s] */
+  double ts;                    /* sample period [s] */
+  double u_max;                 /* |u| limit, <= 1 */
+} smc_electropneumatic_gains;
+
+typedef struct smc_electropneumatic {
+  double storage_[SMC_ELECTROPNEUMATIC_STORAGE_DOUBLES]; /* opaque */
+} smc_electropneumatic;
+
+/* Status codes of smc_electropneumatic_setup (the values of ElectropneumaticSmcStatus). */
+enum {
+  SMC_ELECTROPNEUMATIC_NULL_ARGUMENT = -1,
+  SMC_ELECTROPNEUMATIC_OK = 0,
+  SMC_ELECTROPNEUMATIC_NOT_SET_UP = 1,
+  SMC_ELECTROPNEUMATIC_INVALID_LAW = 2,
+  SMC_ELECTROPNEUMATIC_INVALID_MODEL = 3,
+  SMC_ELECTROPNEUMATIC_INVALID_FLOW_MODEL = 4,
+  SMC_ELECTROPNEUMATIC_INVALID_SURFACE = 5,
+  SMC_ELECTROPNEUMATIC_INVALID_SWITCHING = 6,
+  SMC_ELECTROPNEUMATIC_INVALID_ADAPTATION = 7,
+  SMC_ELECTROPNEUMATIC_INVALID_SAMPLE_PERIOD = 8,
+  SMC_ELECTROPNEUMATIC_INVALID_OUTPUT_LIMIT = 9
+};
+
+int smc_electropneumatic_setup(smc_electropneumatic* controller, const smc_electropneumatic_gains* gains);
+/* x = {y, v, p_P, p_N}, r = {y_d, dy_d/dt, d2y_d/dt2, d3y_d/dt3, p_Pd, dp_Pd/dt}; writes
+ * u = {u_P, u_N} (NULL x or r gives a hold sample: u = 0 and the fault; NULL u does nothing). */
+void smc_electropneumatic_step(smc_electropneumatic* controller, const double* x, const double* r, double* u);
+void smc_electropneumatic_reset(smc_electropneumatic* controller);
+int smc_electropneumatic_fault(const smc_electropneumatic* controller);
+/* The adapted parameters {kp1, kd1, kp2, kd2, c1, c2} (the initial ones for the classic law). */
+void smc_electropneumatic_adapted(const smc_electropneumatic* controller, double* out6);
+const char* smc_electropneumatic_status_string(int status);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif
