@@ -15,6 +15,7 @@
 #include "smc/synth/emit/gain_set.hpp"
 #include "smc/synth/emit/report.hpp"
 #include "smc/synth/recipes/eha.hpp"
+#include "smc/synth/recipes/electropneumatic.hpp"
 #include "smc/synth/recipes/friction_drive.hpp"
 #include "smc/synth/recipes/hydraulic_exciter.hpp"
 #include "smc/synth/recipes/spray_boom.hpp"
@@ -78,6 +79,11 @@ RecipeDriver make_driver(const std::string& recipe, const std::string& path) {
     bind(d, std::make_shared<const recipes::FrictionDriveDesignSpec>(recipes::read_friction_drive_design(path)),
          &recipes::design_friction_drive, &recipes::choose_friction_drive_gains, &recipes::verify_friction_drive,
          &recipes::simulate_friction_drive);
+  } else if (recipe == "electropneumatic") {
+    d.controller = "electropneumatic";
+    bind(d, std::make_shared<const recipes::PneumaticDesignSpec>(recipes::read_electropneumatic_design(path)),
+         &recipes::design_electropneumatic, &recipes::choose_electropneumatic_gains,
+         &recipes::verify_electropneumatic, &recipes::simulate_electropneumatic);
   } else if (recipe == "hydraulic_exciter") {
     d.controller = "ismc_backstepping";
     bind(d, std::make_shared<const recipes::ExciterDesignSpec>(recipes::read_hydraulic_exciter_design(path)),
@@ -96,7 +102,8 @@ RecipeDriver make_driver(const std::string& recipe, const std::string& path) {
 
 CLI::App* add_design_command(CLI::App& app, DesignArgs& args) {
   CLI::App* cmd = app.add_subcommand("design", "Design file -> certified, verified gain set (gains.h, gains.json, reports)");
-  cmd->add_option("file", args.file, "design file (TOML), e.g. examples/spray_boom.toml, examples/eha.toml, examples/friction_drive.toml")->required()->type_name("FILE");
+  cmd->add_option("file", args.file, "design file (TOML), e.g. examples/spray_boom.toml, examples/eha.toml, examples/friction_drive.toml,\n"
+                  "examples/hydraulic_exciter.toml, examples/electropneumatic.toml")->required()->type_name("FILE");
   cmd->add_option("-o,--out", args.out_dir, "output directory (created)")->required()->type_name("DIR");
   cmd->add_flag("--quiet", args.quiet, "print only the verdict line");
   cmd->footer("Writes DIR/report.json, report.md, report.html always, and DIR/gains.h, gains.json only if\n"

@@ -17,7 +17,7 @@ std::string RecipeOutcome::summary() const {
 
 std::string design_file_recipe(const std::string& path) {
   const design::TomlDocument doc = design::read_toml(path);
-  return doc.root().require_table("design").choice("recipe", {"spray_boom", "eha", "friction_drive", "hydraulic_exciter"});
+  return doc.root().require_table("design").choice("recipe", {"spray_boom", "eha", "friction_drive", "hydraulic_exciter", "electropneumatic"});
 }
 
 }  // namespace smc::synth::recipes

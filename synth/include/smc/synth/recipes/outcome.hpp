@@ -16,7 +16,8 @@ struct RecipeOutcome {
   std::string summary() const;        ///< "pass|fail: N certificates, M scenarios; first failure: …"
 };
 
-/// The recipe a design file names in [design].recipe ("spray_boom", "eha", "friction_drive" or "hydraulic_exciter"). Throws
+/// The recipe a design file names in [design].recipe ("spray_boom", "eha", "friction_drive", "hydraulic_exciter" or
+/// "electropneumatic"). Throws
 /// std::invalid_argument ("file:line:col: design.recipe: …") when the file cannot be read,
 /// has no [design] table or names another recipe.
 std::string design_file_recipe(const std::string& path);
