@@ -130,9 +130,13 @@ double servo_distributor_mass_flow(const ElectropneumaticParameters& p, double o
 
 // ------------------------------------------------------------------ dynamics (36)-(40)
 
+double electropneumatic_friction_level(const ElectropneumaticParameters& p, double v) noexcept {
+  return p.coulomb_friction + (p.static_friction - p.coulomb_friction) * std::exp(-std::abs(v) / p.stribeck_velocity);
+}
+
 double electropneumatic_dry_friction(const ElectropneumaticParameters& p, double v) noexcept {
   if (v == 0.0 || std::isnan(v)) return 0.0;
-  const double level = p.coulomb_friction + (p.static_friction - p.coulomb_friction) * std::exp(-std::abs(v) / p.stribeck_velocity);
+  const double level = electropneumatic_friction_level(p, v);
   return v > 0.0 ? level : -level;
 }
 

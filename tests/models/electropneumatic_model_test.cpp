@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 
+#include "smc/models/electropneumatic/control_model.hpp"
 #include "smc/models/electropneumatic/dynamics.hpp"
 #include "smc/models/electropneumatic/flow_polynomial.hpp"
 #include "smc/models/electropneumatic/iso6358_valve.hpp"
@@ -272,3 +274,38 @@ TEST(ElectropneumaticModel, ValveSizingForTheReferenceSine) {
 
 }  // namespace
 }  // namespace smc::models
+
+// Input–output linearisation (42)-(51): the Lie derivatives reproduce the control model's
+// jerk and ṗ_P computed through the dynamics (36)-(40) (friction 0, flows from the
+// polynomial model), and the diffeomorphism (45) inverts exactly.
+TEST(ElectropneumaticControlModel, LieDerivativesReproduceTheJerkAndThePressureRate) {
+  const smc::models::ElectropneumaticParameters p;
+  smc::models::FlowPolynomialModel flow;
+  flow.phi = {1e-5, -2e-5, 0.0, 3e-6, 0.0, 0.0};
+  flow.psi_fill = {6e-3, -2e-3, -5e-4, 1e-4, 0.0, -2e-5};
+  flow.psi_exhaust = {3e-3, 2.5e-3, 0.0, 1e-4, 1e-5, 0.0};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> y(-0.2, 0.2), v(-0.5, 0.5), pr(1.5e5, 6e5), u(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    smc::models::ElectropneumaticState x;
+    x.position = y(rng);
+    x.velocity = v(rng);
+    x.pressure_p = pr(rng);
+    x.pressure_n = pr(rng);
+    const double up = u(rng), un = u(rng);
+    const auto dx = smc::models::electropneumatic_derivative(p, x, flow.mass_flow(up, x.pressure_p),
+                                                             flow.mass_flow(un, x.pressure_n), 0.0);
+    // y''' = d/dt a = (S_P ṗ_P − S_N ṗ_N − b_v v̇)/M along the model.
+    const double jerk = (p.area_p * dx.pressure_p - p.area_n * dx.pressure_n - p.viscous_friction * dx.velocity) / p.mass;
+    const auto l = smc::models::pneumatic_lie_derivatives(p, flow, x, up, un);
+    EXPECT_NEAR(l.lf3_h1 + l.lg1_lf2_h1 * up + l.lg2_lf2_h1 * un, jerk, 1e-9 * (1.0 + std::abs(jerk)));
+    EXPECT_NEAR(l.lf_h2 + l.lg1_h2 * up + l.lg2_h2 * un, dx.pressure_p, 1e-9 * (1.0 + std::abs(dx.pressure_p)));
+    EXPECT_GT(l.lg1_lf2_h1, 0.0);
+    EXPECT_LT(l.lg2_lf2_h1, 0.0);
+    EXPECT_GT(l.determinant(), 0.0);
+    const auto z = smc::models::linearising_coordinates(p, x);
+    EXPECT_NEAR(z.acceleration, dx.velocity, 1e-12 * (1.0 + std::abs(dx.velocity)));
+    const auto back = smc::models::state_from_linearising_coordinates(p, z);
+    EXPECT_NEAR(back.pressure_n, x.pressure_n, 1e-9 * x.pressure_n);
+  }
+}

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "smc/models/electropneumatic/control_model.hpp"
 #include "smc/synth/recipes/electropneumatic.hpp"
 
 namespace smc::synth::recipes {
@@ -82,6 +83,31 @@ TEST(PneumaticSynthesis, SurfaceFromPolesAndTheIdentifiedFlowModelInTheGains) {
   EXPECT_EQ(back.gamma_c1, s.gamma_c1);
   EXPECT_EQ(back.u_max, s.u_max);
   EXPECT_EQ(runtime::validate(back), runtime::ElectropneumaticSmcStatus::ok);
+}
+
+// The runtime's copy of (48)-(51) agrees with the model's Lie derivatives for the emitted gains.
+TEST(PneumaticSynthesis, RuntimeDecouplingMatrixEqualsTheModelsLieDerivatives) {
+  const auto s = base_spec();
+  const auto g = electropneumatic_gains(choose_electropneumatic_gains(s).gains);
+  const models::ElectropneumaticParameters p = electropneumatic_parameters(s);
+  const FlowFitResult fit = fit_flow_model(p, s.fit, s.fit_tolerance);
+  runtime::ElectropneumaticSmc c;
+  ASSERT_EQ(c.setup(g), runtime::ElectropneumaticSmcStatus::ok);
+  for (double y : {-0.2, 0.0, 0.15}) {
+    for (double sign : {-1.0, 1.0}) {
+      models::ElectropneumaticState x;
+      x.position = y;
+      x.velocity = 0.1;
+      x.pressure_p = 3e5;
+      x.pressure_n = 4.2e5;
+      const auto l = models::pneumatic_lie_derivatives(p, fit.model, x, sign, -sign);
+      const auto G = c.decoupling({x.position, x.velocity, x.pressure_p, x.pressure_n}, sign, -sign);
+      EXPECT_NEAR(G.g11, l.lg1_lf2_h1, 1e-12 * std::abs(l.lg1_lf2_h1));
+      EXPECT_NEAR(G.g12, l.lg2_lf2_h1, 1e-12 * std::abs(l.lg2_lf2_h1));
+      EXPECT_NEAR(G.g21, l.lg1_h2, 1e-12 * std::abs(l.lg1_h2));
+      EXPECT_NEAR(G.determinant(), l.determinant(), 1e-12 * std::abs(l.determinant()));
+    }
+  }
 }
 
 TEST(PneumaticSynthesis, SwitchingGainsFromTheDisturbanceBounds) {

@@ -123,9 +123,7 @@ void ElectropneumaticPlant::derivative(double, const Eigen::VectorXd& x, const E
     friction = applied_force(x, d) - d;  // cancels F_a (d included below): net force 0
   } else {
     const double direction = mode_ == Mode::sliding_positive ? 1.0 : -1.0;
-    const double level = parameters_.coulomb_friction + (parameters_.static_friction - parameters_.coulomb_friction) *
-                                                             std::exp(-std::abs(s.velocity) / parameters_.stribeck_velocity);
-    friction = level * direction - d;  // the model's F_f plus the disturbance as a negative friction
+    friction = models::electropneumatic_friction_level(parameters_, s.velocity) * direction - d;  // the model's F_f plus the disturbance as a negative friction
   }
   const models::ElectropneumaticState dx = models::electropneumatic_derivative(parameters_, s, qp, qn, friction);
   dxdt(0) = mode_ == Mode::stuck ? 0.0 : dx.position;

@@ -11,6 +11,7 @@
 #include "../format_number.hpp"
 #include "electropneumatic_internal.hpp"
 #include "recipe_common.hpp"
+#include "smc/models/electropneumatic/control_model.hpp"
 #include "smc/models/electropneumatic/dynamics.hpp"
 #include "smc/models/electropneumatic/iso6358_valve.hpp"
 #include "smc/runtime/reference_filter.hpp"
@@ -68,7 +69,12 @@ void add_to_envelope(const PneumaticDesignSpec& spec, const PneumaticScenarioSpe
     env.p_max = std::max({env.p_max, pp.value, pn + shift});
     env.opening = std::max({env.opening, std::abs(up), std::abs(un)});
     env.min_psi = std::min({env.min_psi, psi_p, psi_n});
-    env.min_det_g = std::min(env.min_det_g, p.area_n * krt * krt * psi_p * psi_n / (p.mass * vp * vn));
+    models::ElectropneumaticState x;
+    x.position = y.value;
+    x.velocity = v;
+    x.pressure_p = pp.value;
+    x.pressure_n = pn;
+    env.min_det_g = std::min(env.min_det_g, models::pneumatic_lie_derivatives(p, model, x, up, un).determinant());
     env.flow_term1 = std::max(env.flow_term1, std::abs(p.area_p * krt * ep / vp - p.area_n * krt * en / vn) / p.mass);
     env.flow_term2 = std::max(env.flow_term2, krt * std::abs(ep) / vp);
     env.max_flow_error = std::max({env.max_flow_error, std::abs(ep), std::abs(en)});

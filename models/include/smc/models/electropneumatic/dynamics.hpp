@@ -23,6 +23,10 @@ struct ElectropneumaticState {
 /// to ±F_S for v → 0± and to ±F_C for |v| ≫ c_s.
 double electropneumatic_dry_friction(const ElectropneumaticParameters& p, double velocity) noexcept;
 
+/// The magnitude of (38), F_C + (F_S − F_C) exp(−|v|/c_s) [N] (F_S at v = 0): the level a
+/// sliding mode's friction opposes the motion with.
+double electropneumatic_friction_level(const ElectropneumaticParameters& p, double velocity) noexcept;
+
 /// Every force on the piston except dry friction [N]: S_P p_P − S_N p_N − b_v v − F_ext.
 double electropneumatic_applied_force(const ElectropneumaticParameters& p, const ElectropneumaticState& x) noexcept;
 
