@@ -33,6 +33,8 @@ REQUIRED_PACKAGES=(
   # SDP solvers for the LMI layer (CSDP primary, DSDP for cross-checks)
   libsdp-dev
   libdsdp-dev
+  # derivative-free global/local optimisation: worst-case search, tuning
+  libnlopt-dev
   # file formats, command line, formatting
   libcli11-dev
   libfmt-dev

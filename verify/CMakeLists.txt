@@ -6,5 +6,7 @@ set_target_properties(smcsynth_verify PROPERTIES EXPORT_NAME verify OUTPUT_NAME 
                       POSITION_INDEPENDENT_CODE ON)
 target_include_directories(smcsynth_verify PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(smcsynth_verify PUBLIC smcsynth::models smcsynth::runtime)
+find_package(NLopt REQUIRED)   # worst-case search (Debian libnlopt-dev)
+find_package(Threads REQUIRED) # Monte Carlo campaigns on a thread pool
+target_link_libraries(smcsynth_verify PUBLIC smcsynth::models smcsynth::runtime PRIVATE NLopt::nlopt Threads::Threads)
 smcsynth_strict(smcsynth_verify)
