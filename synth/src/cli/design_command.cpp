@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -14,6 +15,7 @@
 #include "smc/synth/emit/atomic_file.hpp"
 #include "smc/synth/emit/gain_set.hpp"
 #include "smc/synth/emit/report.hpp"
+#include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/eha.hpp"
 #include "smc/synth/recipes/electropneumatic.hpp"
 #include "smc/synth/recipes/friction_drive.hpp"
@@ -51,20 +53,33 @@ struct RecipeDriver {
   std::function<recipes::RecipeOutcome()> design;
   std::function<recipes::RecipeOutcome()> choose;
   std::function<recipes::RecipeOutcome(const emit::GainSet&)> verify;
-  std::function<verify::SimulationResult(const emit::GainSet&, const std::string&)> simulate;
+  std::function<verify::SimulationResult(const emit::GainSet&, const std::string&, const std::map<std::string, double>&)>
+      simulate;
+  std::function<verify::SampleEvaluator(const emit::GainSet&, const std::string&)> evaluator;
+  recipes::CampaignSpec campaign;
 };
 
 template <class Spec>
 void bind(RecipeDriver& d, std::shared_ptr<const Spec> spec, recipes::RecipeOutcome (*design)(const Spec&),
           recipes::RecipeOutcome (*choose)(const Spec&),
           recipes::RecipeOutcome (*verify)(const Spec&, const emit::GainSet&),
-          verify::SimulationResult (*simulate)(const Spec&, const emit::GainSet&, const std::string&)) {
+          verify::SimulationResult (*simulate)(const Spec&, const emit::GainSet&, const std::string&,
+                                               const std::map<std::string, double>&),
+          verify::SampleEvaluator (*evaluator)(const Spec&, const emit::GainSet&, const std::string&)) {
   d.design_sha256 = spec->design_sha256;
   d.first_scenario = spec->scenarios.front().name;
+  d.campaign = spec->campaign;
   d.design = [spec, design] { return design(*spec); };
   d.choose = [spec, choose] { return choose(*spec); };
   d.verify = [spec, verify](const emit::GainSet& g) { return verify(*spec, g); };
-  d.simulate = [spec, simulate](const emit::GainSet& g, const std::string& s) { return simulate(*spec, g, s); };
+  d.simulate = [spec, simulate](const emit::GainSet& g, const std::string& s, const std::map<std::string, double>& p) {
+    return simulate(*spec, g, s, p);
+  };
+  // The evaluator keeps the spec alive through the shared pointer.
+  d.evaluator = [spec, evaluator](const emit::GainSet& g, const std::string& s) -> verify::SampleEvaluator {
+    verify::SampleEvaluator e = evaluator(*spec, g, s);
+    return [spec, e](std::uint64_t i, const std::map<std::string, double>& p) { return e(i, p); };
+  };
 }
 
 /// Reads (and validates) the design file of `recipe`.
@@ -73,27 +88,29 @@ RecipeDriver make_driver(const std::string& recipe, const std::string& path) {
   if (recipe == "eha") {
     d.controller = "discrete_smc";
     bind(d, std::make_shared<const recipes::EhaDesignSpec>(recipes::read_eha_design(path)), &recipes::design_eha,
-         &recipes::choose_eha_gains, &recipes::verify_eha, &recipes::simulate_eha);
+         &recipes::choose_eha_gains, &recipes::verify_eha, &recipes::simulate_eha, &recipes::eha_sample_evaluator);
   } else if (recipe == "friction_drive") {
     d.controller = "friction_drive";
     bind(d, std::make_shared<const recipes::FrictionDriveDesignSpec>(recipes::read_friction_drive_design(path)),
          &recipes::design_friction_drive, &recipes::choose_friction_drive_gains, &recipes::verify_friction_drive,
-         &recipes::simulate_friction_drive);
+         &recipes::simulate_friction_drive, &recipes::friction_drive_sample_evaluator);
   } else if (recipe == "electropneumatic") {
     d.controller = "electropneumatic";
     bind(d, std::make_shared<const recipes::PneumaticDesignSpec>(recipes::read_electropneumatic_design(path)),
          &recipes::design_electropneumatic, &recipes::choose_electropneumatic_gains,
-         &recipes::verify_electropneumatic, &recipes::simulate_electropneumatic);
+         &recipes::verify_electropneumatic, &recipes::simulate_electropneumatic,
+         &recipes::electropneumatic_sample_evaluator);
   } else if (recipe == "hydraulic_exciter") {
     d.controller = "ismc_backstepping";
     bind(d, std::make_shared<const recipes::ExciterDesignSpec>(recipes::read_hydraulic_exciter_design(path)),
          &recipes::design_hydraulic_exciter, &recipes::choose_hydraulic_exciter_gains,
-         &recipes::verify_hydraulic_exciter, &recipes::simulate_hydraulic_exciter);
+         &recipes::verify_hydraulic_exciter, &recipes::simulate_hydraulic_exciter,
+         &recipes::hydraulic_exciter_sample_evaluator);
   } else {
     d.controller = "delay_smc";
     bind(d, std::make_shared<const recipes::SprayBoomDesignSpec>(recipes::read_spray_boom_design(path)),
          &recipes::design_spray_boom, &recipes::choose_spray_boom_gains, &recipes::verify_spray_boom,
-         &recipes::simulate_spray_boom);
+         &recipes::simulate_spray_boom, &recipes::spray_boom_sample_evaluator);
   }
   return d;
 }
@@ -126,8 +143,81 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args) {
   cmd->add_option("--scenario", args.scenario, "scenario name (default: the first)")->type_name("NAME");
   cmd->add_option("--gains", args.gains, "gains.json to run (default: the recipe's choice)")->type_name("GAINS");
   cmd->add_option("--csv", args.csv, "write the time series to PATH (default: stdout)")->type_name("PATH");
+  cmd->add_option("--params", args.params, "apply a campaign sample's parameters (e.g. worst.json from synth campaign)")
+      ->type_name("FILE");
   cmd->footer(exit_code_help());
   return cmd;
+}
+
+CLI::App* add_campaign_command(CLI::App& app, CampaignArgs& args) {
+  CLI::App* cmd = app.add_subcommand("campaign", "Monte Carlo robustness campaign (and worst-case search) of a gain set");
+  cmd->add_option("file", args.file, "design file (TOML) with a [campaign] table")->required()->type_name("FILE");
+  cmd->add_option("-o,--out", args.out_dir, "output directory (created)")->required()->type_name("DIR");
+  cmd->add_option("--gains", args.gains, "gains.json to test (default: the recipe's certified choice)")->type_name("GAINS");
+  cmd->add_option("--scenario", args.scenario, "scenario to sample (default: [campaign].scenario, else the first)")
+      ->type_name("NAME");
+  cmd->add_option("--samples", args.samples, "number of samples (default: [campaign].samples, else 100)")
+      ->check(CLI::Range(1LL, 1000000000LL));
+  cmd->add_option("--threads", args.threads, "worker threads (default: [campaign].threads; 0: every core)")
+      ->check(CLI::Range(0LL, 1024LL));
+  cmd->add_option("--seed", args.seed, "random seed (default: [campaign].seed)")->check(CLI::Range(0LL, 9007199254740992LL));
+  cmd->add_flag("--worst-case", args.worst_case, "also run the worst-case search from the worst samples");
+  cmd->add_flag("--quiet", args.quiet, "no progress display on stderr");
+  cmd->footer("Writes DIR/campaign.json, DIR/campaign.md and DIR/worst.json (the worst parameter vector; replay it\n"
+              "with synth simulate FILE --params DIR/worst.json). Results depend only on the seed, not on --threads.\n\n" +
+              exit_code_help());
+  return cmd;
+}
+
+int run_campaign(const CampaignArgs& args) {
+  const std::string recipe = recipes::design_file_recipe(args.file);
+  const RecipeDriver driver = make_driver(recipe, args.file);
+  recipes::CampaignSpec spec = driver.campaign;
+  if (!spec.present || spec.set.parameters.empty()) {
+    throw std::invalid_argument(args.file + ": campaign: the design file has no [campaign] table with [[campaign.parameter]]");
+  }
+  emit::GainSet gains;
+  if (args.gains.empty()) {
+    const auto chosen = driver.choose();
+    if (!chosen.pass) {
+      throw std::invalid_argument("--gains: the recipe's gains are not certified (" + one_line(chosen.failures.front()) +
+                                  "); give a gain file");
+    }
+    gains = chosen.gains;
+  } else {
+    gains = emit::load_gains_file(args.gains);
+    if (gains.controller != driver.controller || gains.recipe != recipe) {
+      throw std::invalid_argument("--gains: " + args.gains + " is a " + gains.controller + " gain set of recipe " +
+                                  gains.recipe + ", expected " + driver.controller + " / " + recipe);
+    }
+  }
+  if (!args.scenario.empty()) spec.scenario = args.scenario;
+  const verify::SampleEvaluator evaluator = driver.evaluator(gains, spec.scenario);
+  std::error_code ec;
+  fs::create_directories(args.out_dir, ec);
+  if (ec || !fs::is_directory(args.out_dir)) {
+    throw std::invalid_argument("--out: cannot create directory '" + args.out_dir + "'" + (ec ? ": " + ec.message() : ""));
+  }
+  const std::size_t samples = args.samples > 0 ? static_cast<std::size_t>(args.samples) : (spec.samples > 0 ? spec.samples : 100);
+  const unsigned threads = args.threads >= 0 ? static_cast<unsigned>(args.threads) : spec.threads;
+  const std::uint64_t seed = args.seed >= 0 ? static_cast<std::uint64_t>(args.seed) : spec.seed;
+  const recipes::CampaignRun run =
+      recipes::run_campaign_study(spec, evaluator, samples, threads, seed, args.worst_case || spec.worst_case, !args.quiet);
+  emit::Report report;
+  report.title = "Campaign: " + args.file;
+  std::vector<std::string> failures;
+  recipes::add_campaign_to_report(report, run, failures);
+  const fs::path dir(args.out_dir);
+  emit::write_file_atomic((dir / "campaign.json").string(), recipes::campaign_json(run));
+  emit::write_file_atomic((dir / "worst.json").string(), recipes::worst_parameters_json(run));
+  emit::write_file_atomic((dir / "campaign.md").string(), recipes::campaign_markdown(run));
+  std::cout << run.campaign.summary() << '\n';
+  if (run.worst_case) std::cout << run.worst_case->summary() << '\n';
+  for (const auto& f : failures) std::cout << "  " << one_line(f) << '\n';
+  const bool clean = run.campaign.failed == 0 &&
+                     (!run.worst_case || run.worst_case->status != verify::WorstCaseStatus::counterexample_found);
+  std::cout << (clean ? "robust" : "NOT robust") << ": " << (dir / "campaign.json").string() << '\n';
+  return clean ? kExitCertified : kExitNegative;
 }
 
 int run_design(const DesignArgs& args) {
@@ -209,7 +299,9 @@ int run_simulate(const SimulateArgs& args) {
                                   gains.recipe + ", expected " + controller + " / " + recipe);
     }
   }
-  const auto result = driver.simulate(gains, scenario);
+  const std::map<std::string, double> params =
+      args.params.empty() ? std::map<std::string, double>{} : recipes::load_parameters_json(args.params);
+  const auto result = driver.simulate(gains, scenario, params);
   std::ostringstream csv;
   result.series.write_csv(csv);
   if (args.csv.empty()) {

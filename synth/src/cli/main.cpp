@@ -99,9 +99,11 @@ int main(int argc, char** argv) {
   smc::synth::cli::DesignArgs design;
   smc::synth::cli::VerifyArgs verify;
   smc::synth::cli::SimulateArgs simulate;
+  smc::synth::cli::CampaignArgs campaign;
   CLI::App* design_cmd = smc::synth::cli::add_design_command(app, design);
   CLI::App* verify_cmd = smc::synth::cli::add_verify_command(app, verify);
   CLI::App* simulate_cmd = smc::synth::cli::add_simulate_command(app, simulate);
+  CLI::App* campaign_cmd = smc::synth::cli::add_campaign_command(app, campaign);
 
   const CLI::App* active = nullptr;
   try {
@@ -114,7 +116,7 @@ int main(int argc, char** argv) {
       if (delay_margin_cmd->count() > 0) active = delay_margin_cmd;
       if (surface_cmd->count() > 0) active = surface_cmd;
       if (dare_cmd->count() > 0) active = dare_cmd;
-      for (const CLI::App* cmd : {design_cmd, verify_cmd, simulate_cmd}) {
+      for (const CLI::App* cmd : {design_cmd, verify_cmd, simulate_cmd, campaign_cmd}) {
         if (cmd->count() > 0) active = cmd;
       }
       throw;
@@ -130,7 +132,7 @@ int main(int argc, char** argv) {
   }
   if (*surface_cmd) active = surface_cmd;
   if (*dare_cmd) active = dare_cmd;
-  for (const CLI::App* cmd : {design_cmd, verify_cmd, simulate_cmd}) {
+  for (const CLI::App* cmd : {design_cmd, verify_cmd, simulate_cmd, campaign_cmd}) {
     if (*cmd) active = cmd;
   }
   if (active == nullptr) active = hinf_cmd;  // unreachable: require_subcommand(1)
@@ -144,6 +146,7 @@ int main(int argc, char** argv) {
     if (active == design_cmd) return smc::synth::cli::run_design(design);
     if (active == verify_cmd) return smc::synth::cli::run_verify(verify);
     if (active == simulate_cmd) return smc::synth::cli::run_simulate(simulate);
+    if (active == campaign_cmd) return smc::synth::cli::run_campaign(campaign);
     return smc::synth::cli::run_hinf(hinf);
   } catch (const std::invalid_argument& e) {
     return usage_error(context, e.what());

@@ -369,6 +369,9 @@ RecipeOutcome run(const EhaDesignSpec& spec, const std::optional<emit::GainSet>&
   for (const auto& c : certs) detail::add_certificate(out, c);
 
   if (closed_loop && setup == runtime::DiscreteSmcStatus::ok) detail::verify_eha_scenarios(spec, g, rep, out.failures);
+  if (closed_loop && setup == runtime::DiscreteSmcStatus::ok && out.failures.empty() && spec.campaign.present) {
+    detail::run_design_campaign(spec.campaign, detail::eha_evaluator(spec, g, spec.campaign.scenario), rep, out.failures);
+  }
 
   detail::conclude(out);
   return out;

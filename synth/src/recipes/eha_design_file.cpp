@@ -171,6 +171,12 @@ EhaDesignSpec read_eha_design(const std::string& path) {
     s.scenarios.push_back(std::move(x));
   }
   if (s.scenarios.empty()) root.fail("scenario", "at least one [[scenario]] is required (verification)");
+  {
+    std::vector<std::string> names;
+    for (const auto& sc : s.scenarios) names.push_back(sc.name);
+    s.campaign = detail::read_campaign_section(
+        root, [&s](const std::map<std::string, double>& o) { (void)eha_plant_parameters(s, o); }, names);
+  }
   root.finish();
   return s;
 }

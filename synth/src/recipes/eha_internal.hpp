@@ -35,4 +35,8 @@ InputGainRange input_gain_range(const EhaDesignSpec& spec, double c1, double c2)
 void verify_eha_scenarios(const EhaDesignSpec& spec, const runtime::DiscreteSmcGains& gains, emit::Report& report,
                           std::vector<std::string>& failures);
 
+/// The campaign sample evaluator of a scenario with runtime gains (eha_verification.cpp).
+verify::SampleEvaluator eha_evaluator(const EhaDesignSpec& spec, const runtime::DiscreteSmcGains& gains,
+                                      const std::string& scenario);
+
 }  // namespace smc::synth::recipes::detail

@@ -392,17 +392,54 @@ void verify_eha_scenarios(const EhaDesignSpec& spec, const runtime::DiscreteSmcG
 
 }  // namespace detail
 
-verify::SimulationResult simulate_eha(const EhaDesignSpec& spec, const emit::GainSet& gains, const std::string& name) {
+namespace {
+
+const EhaScenarioSpec& find_scenario(const EhaDesignSpec& spec, const std::string& name) {
   for (const auto& sc : spec.scenarios) {
-    if (sc.name != name) continue;
-    const verify::Scenario scenario = to_scenario(spec, sc);
-    auto plant = make_plant(spec, sc.plant);
-    verify::EhaDiscreteSmcLoop loop(eha_smc_gains(gains), scenario.reference);
-    return verify::simulate(*plant, loop, scenario);
+    if (sc.name == name) return sc;
   }
   std::string names;
   for (const auto& sc : spec.scenarios) names += (names.empty() ? "" : ", ") + sc.name;
   throw std::invalid_argument("--scenario: no scenario '" + name + "' in the design (scenarios: " + names + ")");
+}
+
+verify::Scenario sample_scenario(const EhaDesignSpec& spec, const EhaScenarioSpec& sc,
+                                 const std::map<std::string, double>& parameters) {
+  verify::Scenario scenario = to_scenario(spec, sc);
+  const auto rest = apply_sample_parameters(scenario, parameters);
+  if (!rest.empty()) throw std::invalid_argument("campaign parameter '" + rest.begin()->first + "': unknown to eha");
+  return scenario;
+}
+
+}  // namespace
+
+verify::SimulationResult simulate_eha(const EhaDesignSpec& spec, const emit::GainSet& gains, const std::string& name,
+                                      const std::map<std::string, double>& parameters) {
+  const EhaScenarioSpec& sc = find_scenario(spec, name);
+  const verify::Scenario scenario = sample_scenario(spec, sc, parameters);
+  auto plant = make_plant(spec, sc.plant);
+  verify::EhaDiscreteSmcLoop loop(eha_smc_gains(gains), scenario.reference);
+  return verify::simulate(*plant, loop, scenario);
+}
+
+namespace detail {
+
+verify::SampleEvaluator eha_evaluator(const EhaDesignSpec& spec, const runtime::DiscreteSmcGains& gains,
+                                      const std::string& name) {
+  const EhaScenarioSpec* sc = &find_scenario(spec, name);
+  return [&spec, gains, sc](std::uint64_t, const std::map<std::string, double>& parameters) {
+    const verify::Scenario scenario = sample_scenario(spec, *sc, parameters);
+    const Run r = run_smc(spec, gains, *sc, scenario);
+    if (!r.result.ok()) return sample_outcome(false, r.result.summary(), {}, {});
+    return sample_outcome(true, "", r.table, checks_for(spec, *sc, r.table, false));
+  };
+}
+
+}  // namespace detail
+
+verify::SampleEvaluator eha_sample_evaluator(const EhaDesignSpec& spec, const emit::GainSet& gains,
+                                             const std::string& scenario) {
+  return detail::eha_evaluator(spec, eha_smc_gains(gains), scenario);
 }
 
 }  // namespace smc::synth::recipes

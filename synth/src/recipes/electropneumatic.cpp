@@ -184,6 +184,36 @@ namespace {
 
 using detail::Cert;
 
+/// Steps 1–4: the identified flow model, the surface, the envelope and the disturbance bounds.
+struct Analysis {
+  FlowFitResult fit;
+  Envelope env;
+  double c1 = 0.0, c2 = 0.0, friction_term = 0.0;
+  detail::PneumaticDisturbance bounds;
+};
+
+Analysis analyse(const PneumaticDesignSpec& spec) {
+  Analysis a;
+  const models::ElectropneumaticParameters p = electropneumatic_parameters(spec);
+  // 1. Identification.
+  a.fit = fit_flow_model(p, spec.fit, spec.fit_tolerance);
+  // 2. Surface.
+  a.c1 = spec.poles.first * spec.poles.second;
+  a.c2 = -(spec.poles.first + spec.poles.second);
+  // 3. Envelope.
+  if (a.fit.status != FlowFitStatus::numerical_failure) {
+    for (const auto& sc : spec.scenarios) add_to_envelope(spec, sc, a.fit.model, a.env);
+  }
+  // 4. Disturbance bounds: the controller's acceleration has no dry friction, so s1 sees
+  //    c2 (F_f + d)/M; the flow-model errors enter through G.
+  const bool adaptive = spec.law == runtime::PneumaticLaw::adaptive_smc;
+  const double c2_eff = adaptive ? std::max(a.c2, spec.c2_range.second) : a.c2;
+  a.friction_term = c2_eff * (p.static_friction + spec.disturbance_bound) / p.mass;
+  a.bounds.d1 = a.friction_term + a.env.flow_term1;
+  a.bounds.d2 = a.env.flow_term2;
+  return a;
+}
+
 RecipeOutcome run(const PneumaticDesignSpec& spec, const std::optional<emit::GainSet>& given, bool closed_loop) {
   RecipeOutcome out;
   emit::Report& rep = out.report;
@@ -191,22 +221,11 @@ RecipeOutcome run(const PneumaticDesignSpec& spec, const std::optional<emit::Gai
   std::vector<Cert> certs;
   const bool adaptive = spec.law == runtime::PneumaticLaw::adaptive_smc;
 
-  // 1. Identification.
-  const FlowFitResult fit = fit_flow_model(p, spec.fit, spec.fit_tolerance);
-  // 2. Surface.
-  const double c1 = spec.poles.first * spec.poles.second, c2 = -(spec.poles.first + spec.poles.second);
-  // 3. Envelope.
-  Envelope env;
-  if (fit.status != FlowFitStatus::numerical_failure) {
-    for (const auto& sc : spec.scenarios) add_to_envelope(spec, sc, fit.model, env);
-  }
-  // 4. Disturbance bounds: the controller's acceleration has no dry friction, so s1 sees
-  //    c2 (F_f + d)/M; the flow-model errors enter through G.
-  const double c2_eff = adaptive ? std::max(c2, spec.c2_range.second) : c2;
-  const double friction_term = c2_eff * (p.static_friction + spec.disturbance_bound) / p.mass;
-  detail::PneumaticDisturbance bounds;
-  bounds.d1 = friction_term + env.flow_term1;
-  bounds.d2 = env.flow_term2;
+  const Analysis an = analyse(spec);
+  const FlowFitResult& fit = an.fit;
+  const Envelope& env = an.env;
+  const double c1 = an.c1, c2 = an.c2, friction_term = an.friction_term;
+  const detail::PneumaticDisturbance bounds = an.bounds;
   double eta1 = spec.eta1.value_or(spec.eta_margin * bounds.d1);
   double eta2 = spec.eta2.value_or(spec.eta_margin * bounds.d2);
 
@@ -402,6 +421,10 @@ RecipeOutcome run(const PneumaticDesignSpec& spec, const std::optional<emit::Gai
   if (closed_loop && setup == runtime::ElectropneumaticSmcStatus::ok) {
     const bool certified = out.failures.empty();
     detail::verify_pneumatic_scenarios(spec, g, bounds, rep, out.failures, certified);
+    if (certified && out.failures.empty() && spec.campaign.present) {
+      detail::run_design_campaign(spec.campaign, detail::electropneumatic_evaluator(spec, g, bounds, spec.campaign.scenario),
+                                  rep, out.failures);
+    }
   }
   detail::conclude(out);
   return out;
@@ -417,6 +440,11 @@ RecipeOutcome verify_electropneumatic(const PneumaticDesignSpec& spec, const emi
                                 gains.controller + " / " + gains.recipe);
   }
   return run(spec, gains, true);
+}
+
+verify::SampleEvaluator electropneumatic_sample_evaluator(const PneumaticDesignSpec& spec, const emit::GainSet& gains,
+                                                          const std::string& scenario) {
+  return detail::electropneumatic_evaluator(spec, electropneumatic_gains(gains), analyse(spec).bounds, scenario);
 }
 
 }  // namespace smc::synth::recipes

@@ -22,4 +22,9 @@ void verify_pneumatic_scenarios(const PneumaticDesignSpec& spec, const runtime::
                                 const PneumaticDisturbance& bounds, emit::Report& report,
                                 std::vector<std::string>& failures, bool studies);
 
+/// The campaign sample evaluator of a scenario with runtime gains.
+verify::SampleEvaluator electropneumatic_evaluator(const PneumaticDesignSpec& spec,
+                                                   const runtime::ElectropneumaticSmcGains& gains,
+                                                   const PneumaticDisturbance& bounds, const std::string& scenario);
+
 }  // namespace smc::synth::recipes::detail

@@ -251,14 +251,53 @@ void verify_pneumatic_scenarios(const PneumaticDesignSpec& spec, const runtime::
 
 }  // namespace detail
 
-verify::SimulationResult simulate_electropneumatic(const PneumaticDesignSpec& spec, const emit::GainSet& gains,
-                                                   const std::string& name) {
+namespace {
+
+const PneumaticScenarioSpec& find_scenario(const PneumaticDesignSpec& spec, const std::string& name) {
   for (const auto& sc : spec.scenarios) {
-    if (sc.name == name) return simulate_with(spec, electropneumatic_gains(gains), sc);
+    if (sc.name == name) return sc;
   }
   std::string names;
   for (const auto& sc : spec.scenarios) names += (names.empty() ? "" : ", ") + sc.name;
   throw std::invalid_argument("--scenario: no scenario '" + name + "' in the design (scenarios: " + names + ")");
 }
+
+verify::SimulationResult run_sample(const PneumaticDesignSpec& spec, const runtime::ElectropneumaticSmcGains& g,
+                                    const PneumaticScenarioSpec& sc, const std::map<std::string, double>& parameters) {
+  verify::Scenario scenario = to_scenario(spec, sc);
+  const auto rest = apply_sample_parameters(scenario, parameters);
+  if (!rest.empty()) throw std::invalid_argument("campaign parameter '" + rest.begin()->first + "': unknown to electropneumatic");
+  verify::ElectropneumaticPlant plant;
+  verify::PneumaticLoop loop(g, sc.target, initial_pressure(sc), sc.pressure_noise, sc.seed);
+  return verify::simulate(plant, loop, scenario);
+}
+
+}  // namespace
+
+verify::SimulationResult simulate_electropneumatic(const PneumaticDesignSpec& spec, const emit::GainSet& gains,
+                                                   const std::string& name,
+                                                   const std::map<std::string, double>& parameters) {
+  return run_sample(spec, electropneumatic_gains(gains), find_scenario(spec, name), parameters);
+}
+
+namespace detail {
+
+verify::SampleEvaluator electropneumatic_evaluator(const PneumaticDesignSpec& spec,
+                                                   const runtime::ElectropneumaticSmcGains& gains,
+                                                   const PneumaticDisturbance& bounds, const std::string& name) {
+  const PneumaticScenarioSpec* sc = &find_scenario(spec, name);
+  return [&spec, gains, bounds, sc](std::uint64_t, const std::map<std::string, double>& parameters) {
+    const verify::SimulationResult r = run_sample(spec, gains, *sc, parameters);
+    if (!r.ok()) return sample_outcome(false, r.summary(), {}, {});
+    const verify::MetricTable table = metrics_of(*sc, r.series, gains, bounds);
+    std::vector<verify::Requirement> checks = sc->has_checks ? sc->checks : spec.requirements;
+    checks.push_back({"projection_excess", verify::Comparison::at_most, 1e-9});
+    checks.push_back({"singular_samples", verify::Comparison::at_most, 0.0});
+    // The comparison metrics (baseline_*, ratios) need the other law's run: not per sample.
+    return sample_outcome(true, "", table, verify::check_requirements(checks, table, verify::MissingMetric::skip).checks);
+  };
+}
+
+}  // namespace detail
 
 }  // namespace smc::synth::recipes

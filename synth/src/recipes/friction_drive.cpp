@@ -349,6 +349,10 @@ RecipeOutcome run(const FrictionDriveDesignSpec& spec, const std::optional<emit:
   for (const auto& c : certs) detail::add_certificate(out, c);
 
   if (closed_loop && setup == runtime::FrictionDriveStatus::ok) detail::verify_friction_drive_scenarios(spec, g, rep, out.failures);
+  if (closed_loop && setup == runtime::FrictionDriveStatus::ok && out.failures.empty() && spec.campaign.present) {
+    detail::run_design_campaign(spec.campaign, detail::friction_drive_evaluator(spec, g, spec.campaign.scenario), rep,
+                                out.failures);
+  }
   detail::conclude(out);
   return out;
 }

@@ -138,6 +138,12 @@ FrictionDriveDesignSpec read_friction_drive_design(const std::string& path) {
     s.scenarios.push_back(std::move(x));
   }
   if (s.scenarios.empty()) root.fail("scenario", "at least one [[scenario]] is required (verification)");
+  {
+    std::vector<std::string> names;
+    for (const auto& sc : s.scenarios) names.push_back(sc.name);
+    s.campaign = detail::read_campaign_section(
+        root, [&s](const std::map<std::string, double>& o) { (void)friction_drive_parameters(s, o); }, names);
+  }
   root.finish();
   return s;
 }

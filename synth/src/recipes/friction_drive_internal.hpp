@@ -17,4 +17,8 @@ runtime::FrictionDriveGains friction_drive_runtime_gains(const FrictionDriveDesi
 void verify_friction_drive_scenarios(const FrictionDriveDesignSpec& spec, const runtime::FrictionDriveGains& gains,
                                      emit::Report& report, std::vector<std::string>& failures);
 
+/// The campaign sample evaluator of a scenario with runtime gains.
+verify::SampleEvaluator friction_drive_evaluator(const FrictionDriveDesignSpec& spec,
+                                                 const runtime::FrictionDriveGains& gains, const std::string& scenario);
+
 }  // namespace smc::synth::recipes::detail

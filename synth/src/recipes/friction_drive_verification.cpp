@@ -326,14 +326,59 @@ void verify_friction_drive_scenarios(const FrictionDriveDesignSpec& spec, const 
 
 }  // namespace detail
 
-verify::SimulationResult simulate_friction_drive(const FrictionDriveDesignSpec& spec, const emit::GainSet& gains,
-                                                 const std::string& name) {
+namespace {
+
+const FrictionDriveScenarioSpec& find_scenario(const FrictionDriveDesignSpec& spec, const std::string& name) {
   for (const auto& sc : spec.scenarios) {
-    if (sc.name == name) return simulate_law(spec, friction_drive_gains(gains), to_scenario(spec, sc));
+    if (sc.name == name) return sc;
   }
   std::string names;
   for (const auto& sc : spec.scenarios) names += (names.empty() ? "" : ", ") + sc.name;
   throw std::invalid_argument("--scenario: no scenario '" + name + "' in the design (scenarios: " + names + ")");
+}
+
+verify::Scenario sample_scenario(const FrictionDriveDesignSpec& spec, const FrictionDriveScenarioSpec& sc,
+                                 const std::map<std::string, double>& parameters) {
+  verify::Scenario scenario = to_scenario(spec, sc);
+  const auto rest = apply_sample_parameters(scenario, parameters);
+  if (!rest.empty()) throw std::invalid_argument("campaign parameter '" + rest.begin()->first + "': unknown to friction_drive");
+  return scenario;
+}
+
+}  // namespace
+
+verify::SimulationResult simulate_friction_drive(const FrictionDriveDesignSpec& spec, const emit::GainSet& gains,
+                                                 const std::string& name,
+                                                 const std::map<std::string, double>& parameters) {
+  return simulate_law(spec, friction_drive_gains(gains), sample_scenario(spec, find_scenario(spec, name), parameters));
+}
+
+namespace detail {
+
+verify::SampleEvaluator friction_drive_evaluator(const FrictionDriveDesignSpec& spec,
+                                                 const runtime::FrictionDriveGains& gains, const std::string& name) {
+  const FrictionDriveScenarioSpec* sc = &find_scenario(spec, name);
+  return [&spec, gains, sc](std::uint64_t, const std::map<std::string, double>& parameters) {
+    const verify::Scenario scenario = sample_scenario(spec, *sc, parameters);
+    const verify::SimulationResult r = simulate_law(spec, gains, scenario);
+    if (!r.ok()) return sample_outcome(false, r.summary(), {}, {});
+    std::map<std::string, double> plant;
+    for (const auto& [k, v] : scenario.parameter_overrides) plant[k] = v;
+    const models::FrictionDriveParameters q = friction_drive_parameters(spec, plant);
+    const RunFigures f = figures(r.series, q, gains, sc->desired_speed, sc->torque, spec.settling_band);
+    const verify::MetricTable table = metric_table(f);
+    return sample_outcome(true, "", table,
+                          verify::check_requirements(sc->has_checks ? sc->checks : spec.requirements, table,
+                                                     verify::MissingMetric::skip)
+                              .checks);
+  };
+}
+
+}  // namespace detail
+
+verify::SampleEvaluator friction_drive_sample_evaluator(const FrictionDriveDesignSpec& spec, const emit::GainSet& gains,
+                                                        const std::string& scenario) {
+  return detail::friction_drive_evaluator(spec, friction_drive_gains(gains), scenario);
 }
 
 }  // namespace smc::synth::recipes

@@ -433,6 +433,10 @@ RecipeOutcome run(const ExciterDesignSpec& spec, const std::optional<emit::GainS
   if (closed_loop && setup == runtime::IsmcBacksteppingStatus::ok) {
     const bool certified = out.failures.empty();
     detail::verify_exciter_scenarios(spec, g, rep, out.failures, certified);
+    if (certified && out.failures.empty() && spec.campaign.present) {
+      detail::run_design_campaign(spec.campaign, detail::exciter_evaluator(spec, g, spec.campaign.scenario), rep,
+                                  out.failures);
+    }
   }
   detail::conclude(out);
   return out;

@@ -18,4 +18,8 @@ std::vector<std::map<std::string, double>> exciter_box_vertices(const ExciterDes
 void verify_exciter_scenarios(const ExciterDesignSpec& spec, const runtime::IsmcBacksteppingGains& gains,
                               emit::Report& report, std::vector<std::string>& failures, bool studies);
 
+/// The campaign sample evaluator of a scenario with runtime gains.
+verify::SampleEvaluator exciter_evaluator(const ExciterDesignSpec& spec, const runtime::IsmcBacksteppingGains& gains,
+                                          const std::string& scenario);
+
 }  // namespace smc::synth::recipes::detail

@@ -263,14 +263,56 @@ void verify_exciter_scenarios(const ExciterDesignSpec& spec, const runtime::Ismc
 
 }  // namespace detail
 
-verify::SimulationResult simulate_hydraulic_exciter(const ExciterDesignSpec& spec, const emit::GainSet& gains,
-                                                    const std::string& name) {
+namespace {
+
+const ExciterScenarioSpec& find_scenario(const ExciterDesignSpec& spec, const std::string& name) {
   for (const auto& sc : spec.scenarios) {
-    if (sc.name == name) return simulate_with(spec, hydraulic_exciter_gains(gains), sc);
+    if (sc.name == name) return sc;
   }
   std::string names;
   for (const auto& sc : spec.scenarios) names += (names.empty() ? "" : ", ") + sc.name;
   throw std::invalid_argument("--scenario: no scenario '" + name + "' in the design (scenarios: " + names + ")");
+}
+
+verify::SimulationResult run_sample(const ExciterDesignSpec& spec, const runtime::IsmcBacksteppingGains& g,
+                                    const ExciterScenarioSpec& sc, const std::map<std::string, double>& parameters) {
+  verify::Scenario scenario = to_scenario(spec, sc);
+  const auto rest = apply_sample_parameters(scenario, parameters);
+  if (!rest.empty()) throw std::invalid_argument("campaign parameter '" + rest.begin()->first + "': unknown to hydraulic_exciter");
+  verify::HydraulicExciterPlant plant;
+  verify::ExciterLoop loop(g, sc.make_profile());
+  return verify::simulate(plant, loop, scenario);
+}
+
+}  // namespace
+
+verify::SimulationResult simulate_hydraulic_exciter(const ExciterDesignSpec& spec, const emit::GainSet& gains,
+                                                    const std::string& name,
+                                                    const std::map<std::string, double>& parameters) {
+  return run_sample(spec, hydraulic_exciter_gains(gains), find_scenario(spec, name), parameters);
+}
+
+namespace detail {
+
+verify::SampleEvaluator exciter_evaluator(const ExciterDesignSpec& spec, const runtime::IsmcBacksteppingGains& gains,
+                                          const std::string& name) {
+  const ExciterScenarioSpec* sc = &find_scenario(spec, name);
+  return [&spec, gains, sc](std::uint64_t, const std::map<std::string, double>& parameters) {
+    const verify::SimulationResult r = run_sample(spec, gains, *sc, parameters);
+    if (!r.ok()) return sample_outcome(false, r.summary(), {}, {});
+    const verify::MetricTable table = metrics_of(spec, *sc, r.series, gains.phi);
+    return sample_outcome(true, "", table,
+                          verify::check_requirements(sc->has_checks ? sc->checks : spec.requirements, table,
+                                                     verify::MissingMetric::fail)
+                              .checks);
+  };
+}
+
+}  // namespace detail
+
+verify::SampleEvaluator hydraulic_exciter_sample_evaluator(const ExciterDesignSpec& spec, const emit::GainSet& gains,
+                                                           const std::string& scenario) {
+  return detail::exciter_evaluator(spec, hydraulic_exciter_gains(gains), scenario);
 }
 
 }  // namespace smc::synth::recipes

@@ -3,6 +3,9 @@
 
 #include "smc/runtime/version.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace smc::synth::recipes::detail {
 
 void add_certificate(RecipeOutcome& out, const Cert& c) {
@@ -101,6 +104,113 @@ emit::Plot time_plot(const std::string& title, const std::string& y_label, std::
   p.y_label = y_label;
   p.series = std::move(series);
   return p;
+}
+
+}  // namespace smc::synth::recipes::detail
+
+namespace smc::synth::recipes::detail {
+
+CampaignSpec read_campaign_section(const design::TomlSection& root,
+                                   const std::function<void(const std::map<std::string, double>&)>& check_plant,
+                                   const std::vector<std::string>& scenarios, const std::vector<std::string>& extra) {
+  CampaignSpec spec;
+  const auto c = root.table("campaign");
+  if (!c) return spec;
+  spec.present = true;
+  spec.samples = c->has("samples") ? static_cast<std::size_t>(c->in_range("samples", 0.0, 1e9, false, false)) : 0;
+  if (c->has("seed")) spec.seed = static_cast<std::uint64_t>(c->in_range("seed", 0.0, 9.007199254740992e15, false, false));
+  if (c->has("threads")) spec.threads = static_cast<unsigned>(c->in_range("threads", 0.0, 1024.0, false, false));
+  if (c->has("keep_worst")) spec.keep_worst = static_cast<std::size_t>(c->in_range("keep_worst", 0.0, 1000.0, false, false));
+  if (c->has("scenario")) {
+    spec.scenario = c->choice("scenario", scenarios);
+  } else if (!scenarios.empty()) {
+    spec.scenario = scenarios.front();
+  }
+  if (c->has("max_failure_probability")) {
+    spec.max_failure_probability = c->in_range("max_failure_probability", 0.0, 1.0, true, false);
+  }
+  spec.worst_case = c->boolean_or("worst_case", false);
+  if (c->has("worst_case_evaluations")) {
+    spec.worst_case_evaluations = static_cast<std::size_t>(c->in_range("worst_case_evaluations", 2.0, 1e6, false, false));
+  }
+  const auto params = c->tables("parameter");
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const auto& t = params[i];
+    const std::string name = t.string("name");
+    const bool known = name.rfind("plant.", 0) == 0 || name.rfind("scenario.", 0) == 0 ||
+                       std::find(extra.begin(), extra.end(), name) != extra.end();
+    if (!known) {
+      std::string list;
+      for (const auto& e : extra) list += ", " + e;
+      t.fail("name", "expected plant.<override key>, scenario.<field>" + list + "; got '" + name + "'");
+    }
+    const std::string kind = t.choice("distribution", {"uniform", "normal", "fixed"});
+    verify::UncertainParameter q;
+    if (kind == "uniform") {
+      q = verify::UncertainParameter::uniform(name, t.number("low"), t.number("high"));
+    } else if (kind == "normal") {
+      q = verify::UncertainParameter::normal(name, t.number("mean"), t.positive("std_dev"),
+                                             t.number_or("low", -HUGE_VAL), t.number_or("high", HUGE_VAL));
+    } else {
+      q = verify::UncertainParameter::fixed(name, t.number("value"));
+    }
+    t.finish();
+    try {
+      q.validate();
+    } catch (const std::invalid_argument& e) {
+      t.fail(kind == "fixed" ? "value" : "high", e.what());
+    }
+    spec.set.parameters.push_back(q);
+  }
+  for (const auto& v : c->tables("vertex")) {
+    spec.set.vertices.push_back(v.number_map("values"));
+    v.finish();
+  }
+  c->finish();
+  try {
+    spec.set.validate();
+  } catch (const std::invalid_argument& e) {
+    c->fail("parameter", e.what());
+  }
+  if (spec.samples > 0 && spec.set.parameters.empty()) {
+    c->fail("samples", "a campaign needs at least one [[campaign.parameter]]");
+  }
+  // Every plant parameter at its nominal value and at its bounds must configure the plant, and
+  // every scenario field must be one the campaign knows.
+  const auto plant_part = [](const std::map<std::string, double>& p) {
+    std::map<std::string, double> o;
+    for (const auto& [k, v] : p) {
+      if (k.rfind("plant.", 0) == 0) o[k.substr(6)] = v;
+    }
+    return o;
+  };
+  try {
+    std::map<std::string, double> nominal = spec.set.nominal();
+    verify::Scenario probe;
+    (void)apply_sample_parameters(probe, nominal);
+    check_plant(plant_part(nominal));
+    for (const auto& q : spec.set.parameters) {
+      if (q.name.rfind("plant.", 0) != 0 || q.distribution != verify::UncertainParameter::Distribution::uniform) continue;
+      for (double v : {q.low, q.high}) {
+        auto p = nominal;
+        p[q.name] = v;
+        check_plant(plant_part(p));
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    c->fail("parameter", e.what());
+  }
+  return spec;
+}
+
+void run_design_campaign(const CampaignSpec& spec, const verify::SampleEvaluator& evaluator, emit::Report& report,
+                         std::vector<std::string>& failures) {
+  if (spec.samples == 0 && !spec.worst_case) return;
+  CampaignSpec s = spec;
+  const CampaignRun run = spec.samples > 0
+                              ? run_campaign_study(s, evaluator, spec.samples, spec.threads, spec.seed, spec.worst_case, false)
+                              : run_campaign_study(s, evaluator, 1, spec.threads, spec.seed, spec.worst_case, false);
+  add_campaign_to_report(report, run, failures);
 }
 
 }  // namespace smc::synth::recipes::detail

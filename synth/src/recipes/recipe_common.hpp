@@ -1,12 +1,15 @@
 #pragma once
 // Pieces every recipe shares: certificates in both forms (report and gain file), the
 // provenance stamp, the verdict, the requirement checks of a design file and the time plots.
+#include <functional>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "../design/toml_reader.hpp"
 #include "smc/synth/emit/report.hpp"
+#include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
 #include "smc/verify/requirement.hpp"
 #include "smc/verify/time_series.hpp"
@@ -44,6 +47,18 @@ std::vector<verify::Requirement> read_requirement_checks(const design::TomlDocum
 /// also into `failures` as "scenario <name>: requirement fails: …".
 void record_requirement_checks(emit::Scenario& scenario, const std::vector<verify::RequirementCheck>& checks,
                                std::string (*unit_of)(const std::string&), std::vector<std::string>& failures);
+
+/// The optional [campaign] table (docs/campaigns.md). `check_plant` is called with plant
+/// overrides (the nominal point and each parameter at its bounds) and must throw
+/// std::invalid_argument for an unknown key or an impossible value; `scenarios` are the
+/// design's scenario names; `extra` the recipe-specific parameter names it accepts.
+CampaignSpec read_campaign_section(const design::TomlSection& root,
+                                   const std::function<void(const std::map<std::string, double>&)>& check_plant,
+                                   const std::vector<std::string>& scenarios, const std::vector<std::string>& extra = {});
+
+/// The campaign of `synth design` (if the design asks for samples) into the report and failures.
+void run_design_campaign(const CampaignSpec& spec, const verify::SampleEvaluator& evaluator, emit::Report& report,
+                         std::vector<std::string>& failures);
 
 /// A time series column (× scale) as a plot series; empty if the column does not exist.
 emit::Series column_series(const verify::TimeSeries& ts, const std::string& column, const std::string& label,

@@ -368,6 +368,10 @@ SprayBoomOutcome run(const SprayBoomDesignSpec& spec, const std::optional<emit::
   if (given) detail::reject_failing_recorded_certificates(out, *given);
 
   if (closed_loop && runnable) detail::verify_scenarios(spec, g, rep, out.failures);
+  if (closed_loop && runnable && out.failures.empty() && spec.campaign.present) {
+    detail::run_design_campaign(spec.campaign, detail::spray_boom_evaluator(spec, g, spec.campaign.scenario), rep,
+                                out.failures);
+  }
 
   detail::conclude(out);
   return out;

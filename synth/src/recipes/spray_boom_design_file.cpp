@@ -3,6 +3,7 @@
 
 #include "../design/toml_reader.hpp"
 #include "recipe_common.hpp"
+#include "spray_boom_internal.hpp"
 #include "smc/synth/emit/sha256.hpp"
 #include "smc/synth/recipes/spray_boom.hpp"
 
@@ -125,6 +126,12 @@ SprayBoomDesignSpec read_spray_boom_design(const std::string& path) {
       s.pid = g;
     }
     base->finish();
+  }
+  {
+    std::vector<std::string> names;
+    for (const auto& sc : s.scenarios) names.push_back(sc.name);
+    s.campaign = detail::read_campaign_section(
+        root, [&s](const std::map<std::string, double>& o) { (void)detail::plant_parameters(s, o); }, names);
   }
   root.finish();
   return s;

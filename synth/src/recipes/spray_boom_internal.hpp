@@ -32,4 +32,8 @@ runtime::DelaySmcGains delay_smc_gains(const emit::GainSet& gains);
 void verify_scenarios(const SprayBoomDesignSpec& spec, const runtime::DelaySmcGains& gains, emit::Report& report,
                       std::vector<std::string>& failures);
 
+/// The campaign sample evaluator of a scenario with runtime gains (spray_boom_verification.cpp).
+verify::SampleEvaluator spray_boom_evaluator(const SprayBoomDesignSpec& spec, const runtime::DelaySmcGains& gains,
+                                             const std::string& scenario);
+
 }  // namespace smc::synth::recipes::detail

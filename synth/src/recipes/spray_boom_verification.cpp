@@ -211,14 +211,56 @@ void verify_scenarios(const SprayBoomDesignSpec& spec, const runtime::DelaySmcGa
 
 }  // namespace detail
 
-verify::SimulationResult simulate_spray_boom(const SprayBoomDesignSpec& spec, const emit::GainSet& gains,
-                                             const std::string& scenario_name) {
-  const auto& sc = find_scenario(spec, scenario_name);
-  const runtime::DelaySmcGains g = detail::delay_smc_gains(gains);
+namespace {
+
+/// A scenario with a campaign sample's parameters; "controller.h_hat" (the delay estimate ĥ
+/// [s]) goes into the gains.
+verify::SimulationResult run_sample(const SprayBoomDesignSpec& spec, runtime::DelaySmcGains g,
+                                    const SprayBoomScenarioSpec& sc, const std::map<std::string, double>& parameters,
+                                    verify::Scenario& scenario) {
+  scenario = to_scenario(spec, sc);
+  for (const auto& [k, v] : apply_sample_parameters(scenario, parameters)) {
+    if (k != "controller.h_hat") throw std::invalid_argument("campaign parameter '" + k + "': unknown to spray_boom");
+    g.h_hat = v;
+  }
   verify::SprayBoomPlant plant;
   const auto map = models::SprayBoomOutputMap::from_parameters(detail::plant_parameters(spec));
   verify::DelaySmcLoop smc(g, map);
-  return verify::simulate(plant, smc, to_scenario(spec, sc));
+  return verify::simulate(plant, smc, scenario);
+}
+
+}  // namespace
+
+verify::SimulationResult simulate_spray_boom(const SprayBoomDesignSpec& spec, const emit::GainSet& gains,
+                                             const std::string& scenario_name,
+                                             const std::map<std::string, double>& parameters) {
+  verify::Scenario scenario;
+  return run_sample(spec, detail::delay_smc_gains(gains), find_scenario(spec, scenario_name), parameters, scenario);
+}
+
+namespace detail {
+
+verify::SampleEvaluator spray_boom_evaluator(const SprayBoomDesignSpec& spec, const runtime::DelaySmcGains& gains,
+                                             const std::string& scenario_name) {
+  const SprayBoomScenarioSpec* sc = &find_scenario(spec, scenario_name);
+  return [&spec, gains, sc](std::uint64_t, const std::map<std::string, double>& parameters) {
+    verify::Scenario scenario;
+    const verify::SimulationResult r = run_sample(spec, gains, *sc, parameters, scenario);
+    if (!r.ok()) return sample_outcome(false, r.summary(), {}, {});
+    const auto table = verify::compute_metrics(r.series, scenario, metric_options(spec)).table();
+    verify::MetricTable overall;
+    for (const auto& e : table.entries) {
+      if (e.first.rfind("segment", 0) != 0) overall.add(e.first, e.second);
+    }
+    return sample_outcome(true, "", overall, verify::check_requirements(spec.requirements, table).checks);
+  };
+}
+
+}  // namespace detail
+
+verify::SampleEvaluator spray_boom_sample_evaluator(const SprayBoomDesignSpec& spec, const emit::GainSet& gains,
+                                                    const std::string& scenario) {
+  return detail::spray_boom_evaluator(spec, detail::delay_smc_gains(gains), scenario);
 }
 
 }  // namespace smc::synth::recipes

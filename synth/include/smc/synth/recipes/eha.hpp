@@ -35,6 +35,7 @@
 #include "smc/runtime/discrete_smc.hpp"
 #include "smc/runtime/scheduled_proportional.hpp"
 #include "smc/synth/emit/gain_set.hpp"
+#include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
 #include "smc/verify/closed_loop.hpp"
 #include "smc/verify/requirement.hpp"
@@ -97,6 +98,8 @@ struct EhaDesignSpec {
   std::vector<EhaScenarioSpec> scenarios;
   std::optional<runtime::ScheduledProportionalGains> spc;  ///< baseline (never emitted)
   std::optional<runtime::ScheduledProportionalGains> spc_case2;  ///< the ×100 variant (reported)
+  // robustness campaign ([campaign], recipes/campaign.hpp)
+  CampaignSpec campaign;
 };
 
 /// Reads and validates a design file (recipe = "eha"). Throws std::invalid_argument
@@ -125,8 +128,14 @@ RecipeOutcome choose_eha_gains(const EhaDesignSpec& spec);
 RecipeOutcome verify_eha(const EhaDesignSpec& spec, const emit::GainSet& gains);
 /// One closed-loop run of the named scenario with the gains (on the scenario's plant).
 verify::SimulationResult simulate_eha(const EhaDesignSpec& spec, const emit::GainSet& gains,
-                                      const std::string& scenario);
+                                      const std::string& scenario,
+    const std::map<std::string, double>& parameters = {});
 /// The runtime gains of a discrete_smc gain set (throws std::invalid_argument naming a missing one).
 runtime::DiscreteSmcGains eha_smc_gains(const emit::GainSet& gains);
+
+/// The campaign sample of `scenario` with the gains (recipes/campaign.hpp): thread-safe; `spec`
+/// must outlive the evaluator. Throws std::invalid_argument for an unknown scenario.
+verify::SampleEvaluator eha_sample_evaluator(const EhaDesignSpec& spec, const emit::GainSet& gains,
+                                               const std::string& scenario);
 
 }  // namespace smc::synth::recipes

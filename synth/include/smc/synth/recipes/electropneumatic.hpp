@@ -30,6 +30,7 @@
 #include "smc/runtime/electropneumatic_smc.hpp"
 #include "smc/synth/emit/gain_set.hpp"
 #include "smc/synth/identification/flow_model_fit.hpp"
+#include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
 #include "smc/verify/closed_loop.hpp"
 #include "smc/verify/electropneumatic_controllers.hpp"
@@ -86,6 +87,8 @@ struct PneumaticDesignSpec {
   double lyapunov_tolerance = 0.05;    ///< allowed increase of (24) net of the disturbance, × max V
   // verification
   std::vector<PneumaticScenarioSpec> scenarios;
+  // robustness campaign ([campaign], recipes/campaign.hpp)
+  CampaignSpec campaign;
 };
 
 /// Reads and validates a design file (recipe = "electropneumatic"). Throws
@@ -103,10 +106,17 @@ RecipeOutcome design_electropneumatic(const PneumaticDesignSpec& spec);
 RecipeOutcome choose_electropneumatic_gains(const PneumaticDesignSpec& spec);
 /// Re-checks an electropneumatic gain set against the design (as `synth verify` does).
 RecipeOutcome verify_electropneumatic(const PneumaticDesignSpec& spec, const emit::GainSet& gains);
-/// One closed-loop run of the named scenario with the gains.
+/// One closed-loop run of the named scenario with the gains, and a campaign sample's
+/// parameters (recipes/campaign.hpp; e.g. a worst.json) applied if given.
 verify::SimulationResult simulate_electropneumatic(const PneumaticDesignSpec& spec, const emit::GainSet& gains,
-                                                   const std::string& scenario);
+                                                   const std::string& scenario,
+    const std::map<std::string, double>& parameters = {});
 /// The runtime gains of an electropneumatic gain set (throws std::invalid_argument naming a missing one).
 runtime::ElectropneumaticSmcGains electropneumatic_gains(const emit::GainSet& gains);
+
+/// The campaign sample of `scenario` with the gains (recipes/campaign.hpp): thread-safe; `spec`
+/// must outlive the evaluator. Throws std::invalid_argument for an unknown scenario.
+verify::SampleEvaluator electropneumatic_sample_evaluator(const PneumaticDesignSpec& spec, const emit::GainSet& gains,
+                                               const std::string& scenario);
 
 }  // namespace smc::synth::recipes

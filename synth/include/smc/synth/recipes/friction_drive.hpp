@@ -31,6 +31,7 @@
 #include "smc/models/friction_drive/parameters.hpp"
 #include "smc/runtime/friction_drive_control.hpp"
 #include "smc/synth/emit/gain_set.hpp"
+#include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
 #include "smc/verify/closed_loop.hpp"
 #include "smc/verify/requirement.hpp"
@@ -79,6 +80,8 @@ struct FrictionDriveDesignSpec {
   double regime_duration = 80.0;       ///< [s] each run of the study; the kick at half of it
   bool compare_laws = true;            ///< Thm 1 and Thm 2 laws on the first scenario without τ
   double integrator_tolerance = 1e-6;  ///< relative tolerance of TR-BDF2
+  // robustness campaign ([campaign], recipes/campaign.hpp)
+  CampaignSpec campaign;
 };
 
 /// Reads and validates a design file (recipe = "friction_drive"). Throws
@@ -105,10 +108,17 @@ RecipeOutcome design_friction_drive(const FrictionDriveDesignSpec& spec);
 RecipeOutcome choose_friction_drive_gains(const FrictionDriveDesignSpec& spec);
 /// Re-checks a friction_drive gain set against the design (as `synth verify` does).
 RecipeOutcome verify_friction_drive(const FrictionDriveDesignSpec& spec, const emit::GainSet& gains);
-/// One closed-loop run of the named scenario with the gains.
+/// One closed-loop run of the named scenario with the gains, and a campaign sample's
+/// parameters (recipes/campaign.hpp; e.g. a worst.json) applied if given.
 verify::SimulationResult simulate_friction_drive(const FrictionDriveDesignSpec& spec, const emit::GainSet& gains,
-                                                 const std::string& scenario);
+                                                 const std::string& scenario,
+    const std::map<std::string, double>& parameters = {});
 /// The runtime gains of a friction_drive gain set (throws std::invalid_argument naming a missing one).
 runtime::FrictionDriveGains friction_drive_gains(const emit::GainSet& gains);
+
+/// The campaign sample of `scenario` with the gains (recipes/campaign.hpp): thread-safe; `spec`
+/// must outlive the evaluator. Throws std::invalid_argument for an unknown scenario.
+verify::SampleEvaluator friction_drive_sample_evaluator(const FrictionDriveDesignSpec& spec, const emit::GainSet& gains,
+                                               const std::string& scenario);
 
 }  // namespace smc::synth::recipes

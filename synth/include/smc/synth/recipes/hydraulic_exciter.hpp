@@ -34,6 +34,7 @@
 #include "smc/models/hydraulic_exciter/road_profile.hpp"
 #include "smc/runtime/ismc_backstepping.hpp"
 #include "smc/synth/emit/gain_set.hpp"
+#include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
 #include "smc/verify/closed_loop.hpp"
 #include "smc/verify/requirement.hpp"
@@ -96,6 +97,8 @@ struct ExciterDesignSpec {
   double bandwidth_separation = 2.0;  ///< a1 ρ/φ × this ≤ 1/τv
   // verification
   std::vector<ExciterScenarioSpec> scenarios;
+  // robustness campaign ([campaign], recipes/campaign.hpp)
+  CampaignSpec campaign;
 };
 
 /// Reads and validates a design file (recipe = "hydraulic_exciter"). Throws
@@ -112,10 +115,17 @@ RecipeOutcome design_hydraulic_exciter(const ExciterDesignSpec& spec);
 RecipeOutcome choose_hydraulic_exciter_gains(const ExciterDesignSpec& spec);
 /// Re-checks an ismc_backstepping gain set against the design (as `synth verify` does).
 RecipeOutcome verify_hydraulic_exciter(const ExciterDesignSpec& spec, const emit::GainSet& gains);
-/// One closed-loop run of the named scenario with the gains.
+/// One closed-loop run of the named scenario with the gains, and a campaign sample's
+/// parameters (recipes/campaign.hpp; e.g. a worst.json) applied if given.
 verify::SimulationResult simulate_hydraulic_exciter(const ExciterDesignSpec& spec, const emit::GainSet& gains,
-                                                    const std::string& scenario);
+                                                    const std::string& scenario,
+    const std::map<std::string, double>& parameters = {});
 /// The runtime gains of an ismc_backstepping gain set (throws std::invalid_argument naming a missing one).
 runtime::IsmcBacksteppingGains hydraulic_exciter_gains(const emit::GainSet& gains);
+
+/// The campaign sample of `scenario` with the gains (recipes/campaign.hpp): thread-safe; `spec`
+/// must outlive the evaluator. Throws std::invalid_argument for an unknown scenario.
+verify::SampleEvaluator hydraulic_exciter_sample_evaluator(const ExciterDesignSpec& spec, const emit::GainSet& gains,
+                                               const std::string& scenario);
 
 }  // namespace smc::synth::recipes

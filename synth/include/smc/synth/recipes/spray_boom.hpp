@@ -28,6 +28,7 @@
 #include "smc/synth/delay/delay_lmi.hpp"
 #include "smc/synth/emit/gain_set.hpp"
 #include "smc/synth/emit/report.hpp"
+#include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
 #include "smc/verify/closed_loop.hpp"
 #include "smc/verify/requirement.hpp"
@@ -73,6 +74,8 @@ struct SprayBoomDesignSpec {
   double settling_band = 0.05;  ///< [bar] band of the settling-time metric
   std::vector<SprayBoomScenarioSpec> scenarios;
   std::optional<runtime::PidGains> pid;  ///< baseline for comparison (not emitted)
+  // robustness campaign ([campaign], recipes/campaign.hpp)
+  CampaignSpec campaign;
 };
 
 /// Reads and validates a design file. Throws std::invalid_argument ("file:line:col: key:
@@ -91,10 +94,16 @@ SprayBoomOutcome choose_spray_boom_gains(const SprayBoomDesignSpec& spec);
 /// One closed-loop run of the named scenario on the evaluation model with `gains`.
 /// Throws std::invalid_argument naming the scenario if the design has none of that name.
 verify::SimulationResult simulate_spray_boom(const SprayBoomDesignSpec& spec, const emit::GainSet& gains,
-                                             const std::string& scenario);
+                                             const std::string& scenario,
+    const std::map<std::string, double>& parameters = {});
 
 /// Re-checks a given gain set against the design (certificates and scenarios), as
 /// `synth verify` does. Throws std::invalid_argument if the gain set is not a delay_smc set.
 SprayBoomOutcome verify_spray_boom(const SprayBoomDesignSpec& spec, const emit::GainSet& gains);
+
+/// The campaign sample of `scenario` with the gains (recipes/campaign.hpp): thread-safe; `spec`
+/// must outlive the evaluator. Throws std::invalid_argument for an unknown scenario.
+verify::SampleEvaluator spray_boom_sample_evaluator(const SprayBoomDesignSpec& spec, const emit::GainSet& gains,
+                                               const std::string& scenario);
 
 }  // namespace smc::synth::recipes
