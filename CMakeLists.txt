@@ -13,6 +13,7 @@ endif()
 option(SMCSYNTH_BUILD_TESTS "Build the GoogleTest suites and register them with CTest" OFF)
 option(SMCSYNTH_WERROR "Treat warnings in smcsynth's own code as errors" ON)
 option(SMCSYNTH_RUNTIME_ONLY "Build only smcsynth::runtime (no Eigen, no solvers)" OFF)
+option(SMCSYNTH_BUILD_BENCH "Build the Google Benchmark runtime benchmarks in bench/ (not run by CTest)" OFF)
 set(SMCSYNTH_SANITIZE "" CACHE STRING
     "Semicolon-separated sanitizers for our own targets, e.g. address;undefined")
 
@@ -30,6 +31,10 @@ endif()
 if(SMCSYNTH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(SMCSYNTH_BUILD_BENCH)
+  add_subdirectory(bench)
 endif()
 
 include(SmcsynthPackage)

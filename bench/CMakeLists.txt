@@ -1,0 +1,10 @@
+# Opt-in benchmarks (SMCSYNTH_BUILD_BENCH=ON); nothing here is registered with CTest.
+# runtime_bench: one Google Benchmark per runtime controller's step() and per C API step,
+# with an allocation counter. Run through bench/run_runtime_bench.sh (Release build).
+find_package(benchmark REQUIRED)
+
+add_executable(runtime_bench runtime_bench.cpp)
+target_link_libraries(runtime_bench PRIVATE smcsynth::runtime benchmark::benchmark)
+# The seed-004 gain fixture of the runtime tests (tests/runtime/electropneumatic_fixture.hpp).
+target_include_directories(runtime_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/runtime)
+smcsynth_strict(runtime_bench)
