@@ -432,7 +432,78 @@ RecipeOutcome run(const PneumaticDesignSpec& spec, const std::optional<emit::Gai
 
 }  // namespace
 
-RecipeOutcome design_electropneumatic(const PneumaticDesignSpec& spec) { return run(spec, std::nullopt, true); }
+const std::vector<std::string>& pneumatic_tunable() {
+  static const std::vector<std::string> names = {
+      "surface.pole",           "controller.eta1",         "controller.eta2",         "adaptation.gamma_kp1",
+      "adaptation.gamma_kd1",   "adaptation.gamma_kp2",    "adaptation.theta_bound1", "adaptation.theta_bound2",
+      "adaptation.gamma_c1",    "adaptation.gamma_c2",     "adaptation.sdot_filter"};
+  return names;
+}
+
+namespace {
+double* pneumatic_field(PneumaticDesignSpec& s, const std::string& name) {
+  if (name == "adaptation.gamma_kp1") return &s.gamma_kp1;
+  if (name == "adaptation.gamma_kd1") return &s.gamma_kd1;
+  if (name == "adaptation.gamma_kp2") return &s.gamma_kp2;
+  if (name == "adaptation.theta_bound1") return &s.theta_bound1;
+  if (name == "adaptation.theta_bound2") return &s.theta_bound2;
+  if (name == "adaptation.gamma_c1") return &s.gamma_c1;
+  if (name == "adaptation.gamma_c2") return &s.gamma_c2;
+  if (name == "adaptation.sdot_filter") return &s.sdot_filter;
+  return nullptr;
+}
+}  // namespace
+
+double pneumatic_design_value(const PneumaticDesignSpec& spec, const std::string& name) {
+  if (name == "surface.pole") return spec.poles.first;
+  if (name == "controller.eta1") return spec.eta1.value_or(std::numeric_limits<double>::quiet_NaN());
+  if (name == "controller.eta2") return spec.eta2.value_or(std::numeric_limits<double>::quiet_NaN());
+  PneumaticDesignSpec copy = spec;
+  if (double* f = pneumatic_field(copy, name)) return *f;
+  throw std::invalid_argument("tuning: '" + name + "' is not a tunable electropneumatic design value");
+}
+
+void set_pneumatic_design_value(PneumaticDesignSpec& spec, const std::string& name, double value) {
+  if (name == "surface.pole") {
+    spec.poles = {value, value};
+  } else if (name == "controller.eta1") {
+    spec.eta1 = value;
+  } else if (name == "controller.eta2") {
+    spec.eta2 = value;
+  } else if (double* f = pneumatic_field(spec, name)) {
+    *f = value;
+  } else {
+    throw std::invalid_argument("tuning: '" + name + "' is not a tunable electropneumatic design value");
+  }
+}
+
+PneumaticTuning tune_electropneumatic(const PneumaticDesignSpec& spec) {
+  PneumaticDesignSpec base = spec;
+  base.campaign = CampaignSpec{};
+  base.tuning = TuningSpec{};
+  auto [result, tuned] = tune_design(
+      base, spec.tuning, spec.campaign.set, &set_pneumatic_design_value,
+      [](const PneumaticDesignSpec& s) { return run(s, std::nullopt, false); }, &electropneumatic_sample_evaluator);
+  tuned.campaign = spec.campaign;
+  return {std::move(result), std::move(tuned)};
+}
+
+RecipeOutcome design_electropneumatic(const PneumaticDesignSpec& spec) {
+  if (!spec.tuning.present) return run(spec, std::nullopt, true);
+  const PneumaticTuning t = tune_electropneumatic(spec);
+  if (t.result.best.empty()) {
+    RecipeOutcome out = run(spec, std::nullopt, true);
+    add_tuning_to_report(out.report, spec.tuning, t.result);
+    const std::string why = "tuning: no feasible point (" + t.result.initial_evaluation.reason + ")";
+    out.failures.push_back(why);
+    out.report.failures.push_back(why);
+    out.pass = false;
+    return out;
+  }
+  RecipeOutcome out = run(t.tuned, std::nullopt, true);
+  add_tuning_to_report(out.report, spec.tuning, t.result);
+  return out;
+}
 RecipeOutcome choose_electropneumatic_gains(const PneumaticDesignSpec& spec) { return run(spec, std::nullopt, false); }
 RecipeOutcome verify_electropneumatic(const PneumaticDesignSpec& spec, const emit::GainSet& gains) {
   if (gains.controller != "electropneumatic" || gains.recipe != "electropneumatic") {

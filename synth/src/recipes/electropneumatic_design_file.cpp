@@ -219,6 +219,16 @@ PneumaticDesignSpec read_electropneumatic_design(const std::string& path) {
     for (const auto& sc : s.scenarios) names.push_back(sc.name);
     s.campaign = detail::read_campaign_section(
         root, [&s](const std::map<std::string, double>& o) { (void)electropneumatic_parameters(s, o); }, names);
+    s.tuning = detail::read_tuning_section(root, pneumatic_tunable(), names);
+    for (auto& g : s.tuning.gains) {
+      if ((g.name == "controller.eta1" && !s.eta1) || (g.name == "controller.eta2" && !s.eta2)) {
+        root.fail("tuning", g.name + " must be given in [controller] to be tuned (its design value is the start)");
+      }
+      g.initial = pneumatic_design_value(s, g.name);
+      if (!(g.initial >= g.low && g.initial <= g.high)) {
+        root.fail("tuning", g.name + ": the design value " + std::to_string(g.initial) + " lies outside [low, high]");
+      }
+    }
   }
   root.finish();
   return s;

@@ -444,7 +444,66 @@ RecipeOutcome run(const ExciterDesignSpec& spec, const std::optional<emit::GainS
 
 }  // namespace
 
-RecipeOutcome design_hydraulic_exciter(const ExciterDesignSpec& spec) { return run(spec, std::nullopt, true); }
+const std::vector<std::string>& exciter_tunable() {
+  static const std::vector<std::string> names = {"surface.pole", "controller.phi", "controller.rho_margin",
+                                                 "controller.k_e", "controller.k0", "controller.phi0"};
+  return names;
+}
+
+namespace {
+double* exciter_field(ExciterDesignSpec& s, const std::string& name) {
+  if (name == "controller.phi") return &s.phi;
+  if (name == "controller.rho_margin") return &s.rho_margin;
+  if (name == "controller.k_e") return &s.k_e;
+  if (name == "controller.k0") return &s.k0;
+  if (name == "controller.phi0") return &s.phi0;
+  return nullptr;
+}
+}  // namespace
+
+double exciter_design_value(const ExciterDesignSpec& spec, const std::string& name) {
+  if (name == "surface.pole") return spec.poles ? spec.poles->first : std::numeric_limits<double>::quiet_NaN();
+  ExciterDesignSpec copy = spec;
+  if (double* f = exciter_field(copy, name)) return *f;
+  throw std::invalid_argument("tuning: '" + name + "' is not a tunable hydraulic_exciter design value");
+}
+
+void set_exciter_design_value(ExciterDesignSpec& spec, const std::string& name, double value) {
+  if (name == "surface.pole") {
+    spec.poles = std::make_pair(value, value);
+  } else if (double* f = exciter_field(spec, name)) {
+    *f = value;
+  } else {
+    throw std::invalid_argument("tuning: '" + name + "' is not a tunable hydraulic_exciter design value");
+  }
+}
+
+std::pair<tune::TuningResult, ExciterDesignSpec> tune_hydraulic_exciter(const ExciterDesignSpec& spec) {
+  ExciterDesignSpec base = spec;
+  base.campaign = CampaignSpec{};
+  base.tuning = TuningSpec{};
+  base.vertices = false;
+  auto [result, tuned] = tune_design(
+      base, spec.tuning, spec.campaign.set, &set_exciter_design_value,
+      [](const ExciterDesignSpec& s) { return run(s, std::nullopt, false); }, &hydraulic_exciter_sample_evaluator);
+  tuned.campaign = spec.campaign;
+  tuned.vertices = spec.vertices;
+  return {std::move(result), std::move(tuned)};
+}
+
+RecipeOutcome design_hydraulic_exciter(const ExciterDesignSpec& spec) {
+  if (!spec.tuning.present) return run(spec, std::nullopt, true);
+  const auto [result, tuned] = tune_hydraulic_exciter(spec);
+  RecipeOutcome out = run(result.best.empty() ? spec : tuned, std::nullopt, true);
+  add_tuning_to_report(out.report, spec.tuning, result);
+  if (result.best.empty()) {
+    const std::string why = "tuning: no feasible point (" + result.initial_evaluation.reason + ")";
+    out.failures.push_back(why);
+    out.report.failures.push_back(why);
+    out.pass = false;
+  }
+  return out;
+}
 RecipeOutcome choose_hydraulic_exciter_gains(const ExciterDesignSpec& spec) { return run(spec, std::nullopt, false); }
 RecipeOutcome verify_hydraulic_exciter(const ExciterDesignSpec& spec, const emit::GainSet& gains) {
   if (gains.controller != "ismc_backstepping" || gains.recipe != "hydraulic_exciter") {

@@ -171,6 +171,14 @@ ExciterDesignSpec read_hydraulic_exciter_design(const std::string& path) {
     for (const auto& sc : s.scenarios) names.push_back(sc.name);
     s.campaign = detail::read_campaign_section(
         root, [&s](const std::map<std::string, double>& o) { (void)hydraulic_exciter_parameters(s, o); }, names);
+    s.tuning = detail::read_tuning_section(root, exciter_tunable(), names);
+    for (auto& g : s.tuning.gains) {
+      if (g.name == "surface.pole" && !s.poles) root.fail("tuning", "surface.pole needs [surface] poles (not lq_weights)");
+      g.initial = exciter_design_value(s, g.name);
+      if (!(g.initial >= g.low && g.initial <= g.high)) {
+        root.fail("tuning", g.name + ": the design value " + std::to_string(g.initial) + " lies outside [low, high]");
+      }
+    }
   }
   root.finish();
   return s;

@@ -213,4 +213,49 @@ void run_design_campaign(const CampaignSpec& spec, const verify::SampleEvaluator
   add_campaign_to_report(report, run, failures);
 }
 
+TuningSpec read_tuning_section(const design::TomlSection& root, const std::vector<std::string>& tunable,
+                               const std::vector<std::string>& scenarios) {
+  TuningSpec spec;
+  const auto t = root.table("tuning");
+  if (!t) return spec;
+  spec.present = true;
+  spec.scenario = t->has("scenario") ? t->choice("scenario", scenarios) : (scenarios.empty() ? "" : scenarios.front());
+  const std::string robust = t->choice_or("robust", {"nominal", "vertices", "samples"}, "nominal");
+  spec.robust = robust == "vertices" ? TuningSpec::Robust::vertices
+                : robust == "samples" ? TuningSpec::Robust::samples
+                                      : TuningSpec::Robust::nominal;
+  spec.worst = t->choice_or("aggregate", {"worst", "mean"}, "worst") == "worst";
+  if (t->has("samples")) spec.samples = static_cast<std::size_t>(t->in_range("samples", 1.0, 1e4, false, false));
+  if (t->has("seed")) spec.seed = static_cast<std::uint64_t>(t->in_range("seed", 0.0, 9.007199254740992e15, false, false));
+  if (t->has("global_evaluations")) {
+    spec.options.global_evaluations = static_cast<std::size_t>(t->in_range("global_evaluations", 0.0, 1e6, false, false));
+  }
+  if (t->has("local_evaluations")) {
+    spec.options.local_evaluations = static_cast<std::size_t>(t->in_range("local_evaluations", 0.0, 1e6, false, false));
+  }
+  if (t->has("max_seconds")) spec.options.max_seconds = t->in_range("max_seconds", 0.0, 1e6, true, false, "[s]");
+  for (const auto& [metric, weight] : t->number_map("objective")) {
+    if (!(weight > 0.0)) t->fail("objective", "weight of '" + metric + "' must be > 0");
+    spec.objective.emplace_back(metric, weight);
+  }
+  if (spec.objective.empty()) t->fail("objective", "expected { metric = weight, ... }, e.g. { rms_error = 1.0 }");
+  for (const auto& g : t->tables("gain")) {
+    tune::TunableParameter p;
+    p.name = g.choice("name", tunable);
+    p.low = g.number("low");
+    p.high = g.number("high");
+    if (!(p.low < p.high)) g.fail("high", "expected low < high");
+    g.finish();
+    spec.gains.push_back(p);
+  }
+  if (spec.gains.empty()) t->fail("gain", "at least one [[tuning.gain]] (name, low, high) is required");
+  t->finish();
+  try {
+    spec.options.validate();
+  } catch (const std::invalid_argument& e) {
+    t->fail("global_evaluations", e.what());
+  }
+  return spec;
+}
+
 }  // namespace smc::synth::recipes::detail

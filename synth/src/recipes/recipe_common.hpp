@@ -11,6 +11,7 @@
 #include "smc/synth/emit/report.hpp"
 #include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
+#include "smc/synth/recipes/tuning.hpp"
 #include "smc/verify/requirement.hpp"
 #include "smc/verify/time_series.hpp"
 
@@ -59,6 +60,11 @@ CampaignSpec read_campaign_section(const design::TomlSection& root,
 /// The campaign of `synth design` (if the design asks for samples) into the report and failures.
 void run_design_campaign(const CampaignSpec& spec, const verify::SampleEvaluator& evaluator, emit::Report& report,
                          std::vector<std::string>& failures);
+
+/// The optional [tuning] table (recipes/tuning.hpp): `tunable` lists the design values the
+/// recipe can set (the gains' `initial` is left 0 for the recipe to fill).
+TuningSpec read_tuning_section(const design::TomlSection& root, const std::vector<std::string>& tunable,
+                               const std::vector<std::string>& scenarios);
 
 /// A time series column (× scale) as a plot series; empty if the column does not exist.
 emit::Series column_series(const verify::TimeSeries& ts, const std::string& column, const std::string& label,

@@ -32,6 +32,7 @@
 #include "smc/synth/identification/flow_model_fit.hpp"
 #include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
+#include "smc/synth/recipes/tuning.hpp"
 #include "smc/verify/closed_loop.hpp"
 #include "smc/verify/electropneumatic_controllers.hpp"
 #include "smc/verify/requirement.hpp"
@@ -89,6 +90,8 @@ struct PneumaticDesignSpec {
   std::vector<PneumaticScenarioSpec> scenarios;
   // robustness campaign ([campaign], recipes/campaign.hpp)
   CampaignSpec campaign;
+  // gain tuning ([tuning], recipes/tuning.hpp): design values by name, see pneumatic_tunable()
+  TuningSpec tuning;
 };
 
 /// Reads and validates a design file (recipe = "electropneumatic"). Throws
@@ -100,7 +103,21 @@ models::ElectropneumaticParameters electropneumatic_parameters(const PneumaticDe
                                                                const std::map<std::string, double>& overrides = {},
                                                                const std::string& parameter_set = "");
 
-/// Runs the recipe (steps 1–6 of the header).
+/// The design values [tuning] may free: "surface.pole" (both poles, < 0), "controller.eta1",
+/// "controller.eta2", "adaptation.<gamma_kp1|gamma_kd1|gamma_kp2|theta_bound1|theta_bound2|
+/// gamma_c1|gamma_c2|sdot_filter>".
+const std::vector<std::string>& pneumatic_tunable();
+/// Reads / sets one of them (throws std::invalid_argument for another name).
+double pneumatic_design_value(const PneumaticDesignSpec& spec, const std::string& name);
+void set_pneumatic_design_value(PneumaticDesignSpec& spec, const std::string& name, double value);
+/// The [tuning] search (recipes/tuning.hpp) and the spec with the tuned values.
+struct PneumaticTuning {
+  tune::TuningResult result;
+  PneumaticDesignSpec tuned;
+};
+PneumaticTuning tune_electropneumatic(const PneumaticDesignSpec& spec);
+
+/// Runs the recipe (steps 1–6 of the header; with a [tuning] table, on the tuned values).
 RecipeOutcome design_electropneumatic(const PneumaticDesignSpec& spec);
 /// Steps 1–5 only (what `synth simulate` runs without a gain file). Never emitted as such.
 RecipeOutcome choose_electropneumatic_gains(const PneumaticDesignSpec& spec);

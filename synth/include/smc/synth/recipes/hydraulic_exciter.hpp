@@ -36,6 +36,7 @@
 #include "smc/synth/emit/gain_set.hpp"
 #include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
+#include "smc/synth/recipes/tuning.hpp"
 #include "smc/verify/closed_loop.hpp"
 #include "smc/verify/requirement.hpp"
 
@@ -99,6 +100,8 @@ struct ExciterDesignSpec {
   std::vector<ExciterScenarioSpec> scenarios;
   // robustness campaign ([campaign], recipes/campaign.hpp)
   CampaignSpec campaign;
+  // gain tuning ([tuning], recipes/tuning.hpp): design values by name, see exciter_tunable()
+  TuningSpec tuning;
 };
 
 /// Reads and validates a design file (recipe = "hydraulic_exciter"). Throws
@@ -109,7 +112,15 @@ ExciterDesignSpec read_hydraulic_exciter_design(const std::string& path);
 models::HydraulicExciterParameters hydraulic_exciter_parameters(const ExciterDesignSpec& spec,
                                                                 const std::map<std::string, double>& overrides = {});
 
-/// Runs the recipe (steps 1–7 of the header).
+/// The design values [tuning] may free: "surface.pole" (both poles, < 0), "controller.phi",
+/// "controller.rho_margin", "controller.k_e", "controller.k0", "controller.phi0".
+const std::vector<std::string>& exciter_tunable();
+double exciter_design_value(const ExciterDesignSpec& spec, const std::string& name);
+void set_exciter_design_value(ExciterDesignSpec& spec, const std::string& name, double value);
+/// The [tuning] search and the spec with the tuned values.
+std::pair<tune::TuningResult, ExciterDesignSpec> tune_hydraulic_exciter(const ExciterDesignSpec& spec);
+
+/// Runs the recipe (steps 1–7 of the header; with a [tuning] table, on the tuned values).
 RecipeOutcome design_hydraulic_exciter(const ExciterDesignSpec& spec);
 /// Steps 1–6 only (what `synth simulate` runs without a gain file). Never emitted as such.
 RecipeOutcome choose_hydraulic_exciter_gains(const ExciterDesignSpec& spec);

@@ -1,0 +1,88 @@
+#pragma once
+// The design file's [tuning] table (docs/tuning.md), common to the recipes that support it:
+// which design values are free and their bounds, the objective (a weighted sum of scenario
+// metrics, e.g. ISE/ITAE-like error measures, the chattering index, the control effort), the
+// robust set it is evaluated on (the nominal plant, or the vertices of the [campaign] box, or
+// campaign samples; worst case or mean), and the budgets. Certificates and requirements are
+// hard constraints (synth/tune/tuner.hpp).
+#include <cstddef>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "smc/synth/emit/report.hpp"
+#include "smc/synth/tune/tuner.hpp"
+#include "smc/verify/campaign.hpp"
+#include "smc/verify/uncertainty.hpp"
+
+namespace smc::synth::recipes {
+
+struct TuningSpec {
+  bool present = false;
+  std::string scenario;                                  ///< "" = the first
+  enum class Robust { nominal, vertices, samples } robust = Robust::nominal;
+  bool worst = true;                                     ///< aggregate: worst case (true) or mean
+  std::size_t samples = 8;                               ///< for Robust::samples
+  std::uint64_t seed = 1;
+  std::vector<std::pair<std::string, double>> objective;  ///< (metric, weight > 0)
+  std::vector<tune::TunableParameter> gains;              ///< initial filled by the recipe
+  tune::TuningOptions options;
+};
+
+/// The robust set's points (parameter maps for the sample evaluator).
+std::vector<std::map<std::string, double>> tuning_points(const TuningSpec& tuning, const verify::UncertaintySet& set);
+
+/// Σ weight × metric of one sample (NaN if a metric is missing).
+double tuning_objective(const TuningSpec& tuning, const verify::SampleOutcome& outcome);
+
+/// The tuning tables (gains before/after, objective, trace) and a note into the report.
+void add_tuning_to_report(emit::Report& report, const TuningSpec& tuning, const tune::TuningResult& result);
+
+/// The tuning loop of a recipe: for each candidate x, the spec with x set (`set_value(spec,
+/// name, value)`), its certificates (`choose(spec)` must pass: a hard constraint), then the
+/// sample evaluator (`evaluator(spec, gains, scenario)`) at every point of the robust set
+/// (every sample must pass its requirements: a hard constraint), aggregated worst or mean.
+/// Returns the search result and the spec with the best feasible values (the input if none).
+template <class Spec, class SetValue, class Choose, class Evaluator>
+std::pair<tune::TuningResult, Spec> tune_design(const Spec& spec, const TuningSpec& t, const verify::UncertaintySet& set,
+                                                SetValue set_value, Choose choose, Evaluator evaluator) {
+  const std::vector<std::map<std::string, double>> points = tuning_points(t, set);
+  const auto with = [&](const std::vector<double>& x) {
+    Spec s = spec;
+    for (std::size_t i = 0; i < x.size(); ++i) set_value(s, t.gains[i].name, x[i]);
+    return s;
+  };
+  const auto objective = [&](const std::vector<double>& x) {
+    tune::TuningEvaluation e;
+    const Spec s = with(x);
+    const auto chosen = choose(s);
+    if (!chosen.pass) {
+      e.reason = chosen.failures.empty() ? "a certificate fails" : chosen.failures.front();
+      return e;
+    }
+    const verify::SampleEvaluator sample = evaluator(s, chosen.gains, t.scenario);
+    double agg = t.worst ? -HUGE_VAL : 0.0;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const verify::SampleOutcome o = sample(k, points[k]);
+      if (!o.ok || !o.pass) {
+        e.reason = o.failure;
+        return e;
+      }
+      const double f = tuning_objective(t, o);
+      agg = t.worst ? std::max(agg, f) : agg + f / static_cast<double>(points.size());
+    }
+    e.feasible = std::isfinite(agg);
+    e.objective = agg;
+    if (!e.feasible) e.reason = "an objective metric is missing or not finite";
+    return e;
+  };
+  tune::TuningResult result = tune::tune(t.gains, objective, t.options);
+  Spec tuned = result.best.empty() ? spec : with(result.best);
+  return {std::move(result), std::move(tuned)};
+}
+
+}  // namespace smc::synth::recipes
