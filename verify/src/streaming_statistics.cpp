@@ -7,6 +7,21 @@
 #include <string>
 
 namespace smc::verify {
+
+namespace {
+
+/// Insertion sort of the first n ≤ 5 values (std::sort on a partial range of the array trips
+/// GCC 12's -Warray-bounds false positive in the sanitizer build).
+void sort_first(std::array<double, 5>& a, std::size_t n) {
+  for (std::size_t i = 1; i < n; ++i) {
+    const double v = a[i];
+    std::size_t k = i;
+    for (; k > 0 && a[k - 1] > v; --k) a[k] = a[k - 1];
+    a[k] = v;
+  }
+}
+
+}  // namespace
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -47,7 +62,7 @@ void P2Quantile::add(double x) {
   if (count_ < 5) {
     height_[count_] = x;
     ++count_;
-    if (count_ == 5) std::sort(height_.begin(), height_.end());
+    if (count_ == 5) sort_first(height_, 5);
     return;
   }
   ++count_;
@@ -91,7 +106,7 @@ double P2Quantile::value() const {
   if (count_ == 0) return kNaN;
   if (count_ > 5) return height_[2];
   std::array<double, 5> sorted = height_;
-  std::sort(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count_));
+  sort_first(sorted, count_);
   const double h = static_cast<double>(count_ - 1) * p_;
   const auto lo = static_cast<std::size_t>(std::floor(h));
   const std::size_t hi = std::min(lo + 1, count_ - 1);
