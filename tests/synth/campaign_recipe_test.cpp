@@ -4,6 +4,7 @@
 // a design refused by the worst-case search's counterexample.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -11,6 +12,7 @@
 #include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/eha.hpp"
 #include "smc/synth/recipes/electropneumatic.hpp"
+#include "smc/synth/recipes/hydraulic_exciter.hpp"
 
 namespace smc::synth::recipes {
 namespace {
@@ -78,6 +80,103 @@ TEST(CampaignSamples, ParametersApplyToTheScenarioAndTheMarginIsTheTightestCheck
   EXPECT_FALSE(f.pass);
   EXPECT_LT(f.min_margin, 0.0);
   EXPECT_FALSE(sample_outcome(false, "diverged", {}, {}).ok);
+}
+
+TEST(CampaignSamples, DisturbanceShapesComposeInOrderAndErrorsNameTheParameter) {
+  verify::Scenario s;
+  s.disturbance = verify::Signal::steps(1.0, {2.0}, {3.0});
+  (void)apply_sample_parameters(s, {{"scenario.disturbance_scale", 2.0},
+                                    {"scenario.disturbance_step", 0.5},
+                                    {"scenario.disturbance_step_time", 1.0},
+                                    {"scenario.disturbance_sine_amplitude", 0.25},
+                                    {"scenario.disturbance_sine_frequency", 4.0},
+                                    {"scenario.disturbance_sine_start", 0.5}});
+  // d = 2 × (1 → 3 at t = 2) + 0.5 from t = 1 + 0.25 sin(2π 4 (t − 0.5)) from t = 0.5.
+  for (const double t : {0.1, 0.7, 1.5, 2.5, 3.3}) {
+    const double base = 2.0 * (t < 2.0 ? 1.0 : 3.0) + (t >= 1.0 ? 0.5 : 0.0);
+    const double sine = t >= 0.5 ? 0.25 * std::sin(2.0 * std::acos(-1.0) * 4.0 * (t - 0.5)) : 0.0;
+    EXPECT_NEAR(s.disturbance.value(t), base + sine, 1e-12) << t;
+  }
+  // Replace comes first: a constant, then scaled.
+  verify::Scenario r;
+  r.disturbance = verify::Signal::steps(1.0, {2.0}, {3.0});
+  (void)apply_sample_parameters(r, {{"scenario.disturbance", 4.0}, {"scenario.disturbance_scale", 0.5}});
+  EXPECT_EQ(r.disturbance.value(0.0), 2.0);
+  EXPECT_EQ(r.disturbance.value(5.0), 2.0);
+  const auto error_of = [](const std::map<std::string, double>& p) {
+    verify::Scenario x;
+    x.disturbance.moves.push_back({1.0, 2.0, 1.0});  // a ramp on [1, 2]
+    try {
+      (void)apply_sample_parameters(x, p);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of({{"scenario.disturbance_sine_amplitude", 1.0}}).find("scenario.disturbance_sine_frequency"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"scenario.disturbance_sine_frequency", 3.0}}).find("disturbance_sine_amplitude"), std::string::npos);
+  EXPECT_NE(error_of({{"scenario.disturbance_step_time", 3.0}}).find("needs scenario.disturbance_step"), std::string::npos);
+  EXPECT_NE(error_of({{"scenario.disturbance_step", 1.0}, {"scenario.disturbance_step_time", 1.5}}).find("inside a ramp"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"scenario.disturbance_shape", 1.0}}).find("unknown scenario field"), std::string::npos);
+}
+
+TEST(CampaignEnvelope, TheTrackingErrorIsInterpolatedOnTheGridOfTheRun) {
+  verify::TimeSeries ts;
+  for (int k = 0; k <= 100; ++k) {
+    const double t = 0.04 * k;  // 0 … 4 s
+    ts.time.push_back(t);
+    ts.reference.push_back(1.0);
+    ts.output.push_back(1.0 - (3.0 * t - 0.5 * t * t));  // e = 3 t − t²/2, piecewise linear in between
+  }
+  const std::vector<double> e = tracking_error_envelope(ts);
+  ASSERT_EQ(e.size(), kEnvelopePoints);
+  const std::vector<double> grid = envelope_grid();
+  EXPECT_EQ(grid.front(), 0.0);
+  EXPECT_EQ(grid.back(), 1.0);
+  for (std::size_t g = 0; g < grid.size(); ++g) {
+    const double t = 4.0 * grid[g];
+    // Linear interpolation of a parabola sampled every 0.04 s: error ≤ h²/8 · |e''| = 2e-4.
+    EXPECT_NEAR(e[g], 3.0 * t - 0.5 * t * t, 2.1e-4) << t;
+  }
+  const auto o = sample_outcome(true, "", {}, {}, ts);
+  EXPECT_EQ(o.envelope_values, e);
+  EXPECT_EQ(o.envelope_time_scale, 4.0);
+  verify::TimeSeries empty;
+  EXPECT_TRUE(tracking_error_envelope(empty).empty());
+  ts.output.pop_back();  // inconsistent columns: no envelope
+  EXPECT_TRUE(tracking_error_envelope(ts).empty());
+}
+
+TEST(CampaignEnvelope, ADesignCampaignDrawsTheEnvelopeOfEverySample) {
+  std::string text = text_of(std::string(SMCSYNTH_TEST_DATA_DIR) + "/../../examples/hydraulic_exciter.toml");
+  text.replace(text.find("vertices = true"), 15, "vertices = false");
+  text += "\n[campaign]\nsamples = 6\nscenario = \"bump\"\n"
+          "[[campaign.parameter]]\nname = \"scenario.disturbance_sine_amplitude\"\ndistribution = \"uniform\"\n"
+          "low = 0.0\nhigh = 200.0\n"
+          "[[campaign.parameter]]\nname = \"scenario.disturbance_sine_frequency\"\ndistribution = \"uniform\"\n"
+          "low = 1.0\nhigh = 5.0\n";
+  const auto spec = read_hydraulic_exciter_design(write("campaign_envelope.toml", text));
+  const RecipeOutcome chosen = choose_hydraulic_exciter_gains(spec);
+  ASSERT_TRUE(chosen.pass) << chosen.summary();
+  const CampaignRun run =
+      run_campaign_study(spec.campaign, hydraulic_exciter_sample_evaluator(spec, chosen.gains, "bump"), 6, 2, 3, false, false);
+  const verify::Envelope& env = run.campaign.envelope;
+  EXPECT_EQ(env.count, 6U);
+  EXPECT_EQ(env.time_scale, 2.0);  // the bump scenario's duration
+  for (std::size_t g = 0; g < env.grid.size(); ++g) {
+    EXPECT_LE(env.min[g], env.mean[g]);
+    EXPECT_LE(env.mean[g], env.max[g]);
+  }
+  emit::Report report;
+  std::vector<std::string> failures;
+  add_campaign_to_report(report, run, failures);
+  ASSERT_EQ(report.plots.size(), 1U);
+  EXPECT_EQ(report.plots[0].x_label, "time [s]");
+  EXPECT_EQ(report.plots[0].series.size(), 3U);
+  EXPECT_DOUBLE_EQ(report.plots[0].series[0].x.back(), 2.0);
+  EXPECT_NE(campaign_json(run).find("\"envelope\""), std::string::npos);
 }
 
 TEST(CampaignSamples, EhaCampaignIsDeterministicAcrossThreadCounts) {

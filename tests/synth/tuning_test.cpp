@@ -99,6 +99,50 @@ TEST(TuningSeeds, HydraulicExciterBacksteppingGainsImproveWithinTheCertificates)
   EXPECT_TRUE(chosen.pass) << chosen.summary();
 }
 
+TEST(TuningReport, TheComparisonPairsTheSameScenarioMetricsAndTheCampaign) {
+  const auto report = [](double x, const std::string& p95) {
+    emit::Report r;
+    emit::Scenario sc;
+    sc.name = "step";
+    sc.metrics.push_back({"rms_error", x, "m"});
+    r.scenarios.push_back(sc);
+    emit::Table c;
+    c.caption = "Monte Carlo campaign (scenario step): 8 samples";
+    c.header = {"metric", "mean", "std", "min", "p05", "p50", "p95", "p99", "max"};
+    c.rows.push_back({"rms_error", "1", "0", "1", "1", "1.5", p95, "3", "4"});
+    r.comparisons.push_back(c);
+    return r;
+  };
+  const emit::Table t = recipes::tuning_comparison(report(2.0, "3.5"), report(1.0, "2.5"));
+  ASSERT_EQ(t.rows.size(), 4U);
+  EXPECT_EQ(t.rows[0], (std::vector<std::string>{"step", "rms_error", "2", "1", "m"}));
+  EXPECT_EQ(t.rows[2], (std::vector<std::string>{"campaign", "rms_error p95", "3.5", "2.5", ""}));
+  // No feasible point: the design file's run is returned and refused.
+  recipes::RecipeOutcome design_file;
+  design_file.pass = true;
+  recipes::TuningSpec spec;
+  spec.present = true;
+  spec.objective = {{"rms_error", 1.0}};
+  spec.gains = {{"controller.k", 1.0, 2.0, 1.5}};
+  tune::TuningResult none;
+  none.status = tune::TuningStatus::no_feasible_point;
+  none.initial_evaluation.reason = "a certificate fails";
+  const recipes::RecipeOutcome refused = recipes::conclude_tuning(spec, none, design_file, {});
+  EXPECT_FALSE(refused.pass);
+  ASSERT_FALSE(refused.failures.empty());
+  EXPECT_EQ(refused.failures.back(), "tuning: no feasible point (a certificate fails)");
+  // A tuned run keeps its own verdict and gains the comparison table.
+  tune::TuningResult found;
+  found.status = tune::TuningStatus::improved;
+  found.best = {1.2};
+  recipes::RecipeOutcome tuned;
+  tuned.pass = true;
+  tuned.report = report(1.0, "2.5");
+  const recipes::RecipeOutcome kept = recipes::conclude_tuning(spec, found, design_file, tuned);
+  EXPECT_TRUE(kept.pass);
+  EXPECT_EQ(kept.report.comparisons.back().caption, t.caption);
+}
+
 TEST(TuningSection, ErrorsNameTheKey) {
   const std::string base = text_of(kExamples + "electropneumatic.toml");
   const auto fails = [&](const std::string& tail, const std::string& what) {

@@ -462,6 +462,33 @@ TEST(CampaignRun, CountsStatisticsAndEnvelopeMatchADirectComputation) {
   EXPECT_TRUE(contains(summary, "Clopper-Pearson")) << summary;
 }
 
+TEST(CampaignRun, EnvelopeTimeScaleIsKeptWhenTheContributorsAgree) {
+  const UncertaintySet set = test_set();
+  CampaignOptions o;
+  o.samples = 40;
+  o.threads = 2;
+  const auto with_scale = [](double (*scale)(std::uint64_t)) {
+    return [scale](std::uint64_t index, const std::map<std::string, double>&) {
+      SampleOutcome out;
+      out.metrics = {{"m", 1.0}};
+      if (index % 4 == 1) return out;  // no envelope: does not contribute
+      out.envelope_values.assign(test_grid().size(), static_cast<double>(index));
+      out.envelope_time_scale = scale(index);
+      return out;
+    };
+  };
+  const CampaignResult same_scale =
+      smc::verify::run_campaign(set, with_scale([](std::uint64_t) { return 2.5; }), o, test_grid());
+  EXPECT_EQ(same_scale.envelope.count, 30U);
+  EXPECT_EQ(same_scale.envelope.time_scale, 2.5);
+  EXPECT_EQ(same_scale.envelope.min[0], 0.0);
+  EXPECT_EQ(same_scale.envelope.max[0], 39.0);
+  const CampaignResult mixed = smc::verify::run_campaign(
+      set, with_scale([](std::uint64_t i) { return i == 38 ? 3.0 : 2.5; }), o, test_grid());
+  EXPECT_TRUE(std::isnan(mixed.envelope.time_scale));
+  EXPECT_EQ(mixed.envelope.count, 30U);
+}
+
 TEST(CampaignRun, KeepsThePlantedWorstSamplesInOrder) {
   const UncertaintySet set = test_set();
   // Margins 1 + index/1000 except planted ones; ties (−0.2) keep the lower index first.

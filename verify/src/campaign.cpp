@@ -356,7 +356,7 @@ CampaignResult run_campaign(const UncertaintySet& set, const SampleEvaluator& ev
         }
         metrics[it->second].add(value);
       }
-      if (grid_size > 0 && !(o.envelope_values.empty() && !o.ok)) {
+      if (grid_size > 0 && !o.envelope_values.empty()) {
         if (o.envelope_values.size() != grid_size) {
           throw std::invalid_argument("SampleOutcome.envelope_values: sample " + std::to_string(slot.index) +
                                       " has " + std::to_string(o.envelope_values.size()) +
@@ -367,6 +367,11 @@ CampaignResult run_campaign(const UncertaintySet& set, const SampleEvaluator& ev
           envelope.min[g] = envelope.count == 0 ? v : std::min(envelope.min[g], v);
           envelope.max[g] = envelope.count == 0 ? v : std::max(envelope.max[g], v);
           envelope_sum[g] += v;
+        }
+        if (envelope.count == 0) {
+          envelope.time_scale = o.envelope_time_scale;
+        } else if (!(envelope.time_scale == o.envelope_time_scale)) {
+          envelope.time_scale = std::numeric_limits<double>::quiet_NaN();
         }
         ++envelope.count;
       }

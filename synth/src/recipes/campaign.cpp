@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -28,8 +29,86 @@ nlohmann::ordered_json finite_or_null(double v) {
 
 }  // namespace
 
+namespace {
+
+/// The disturbance-shape parameters of a sample (recipes/campaign.hpp), composed in order.
+struct DisturbanceShape {
+  std::optional<double> replace, scale, step, step_time, sine_amplitude, sine_frequency, sine_phase, sine_start;
+  bool any() const { return replace || scale || step || step_time || sine_amplitude || sine_frequency || sine_phase || sine_start; }
+};
+
+std::optional<double>* shape_field(DisturbanceShape& d, const std::string& name) {
+  if (name == "scenario.disturbance") return &d.replace;
+  if (name == "scenario.disturbance_scale") return &d.scale;
+  if (name == "scenario.disturbance_step") return &d.step;
+  if (name == "scenario.disturbance_step_time") return &d.step_time;
+  if (name == "scenario.disturbance_sine_amplitude") return &d.sine_amplitude;
+  if (name == "scenario.disturbance_sine_frequency") return &d.sine_frequency;
+  if (name == "scenario.disturbance_sine_phase") return &d.sine_phase;
+  if (name == "scenario.disturbance_sine_start") return &d.sine_start;
+  return nullptr;
+}
+
+/// Adds a step of `size` at `time` to the piecewise-linear base: a new move to
+/// base(time) + size, and every later move's target raised by `size`.
+void add_step(verify::Signal& d, double time, double size) {
+  for (const auto& m : d.moves) {
+    if (time > m.time && time < m.time + m.duration) {
+      throw std::invalid_argument("campaign parameter 'scenario.disturbance_step_time': " + num(time) +
+                                  " s falls inside a ramp of the scenario's disturbance");
+    }
+  }
+  const double before = d.base_value(time);
+  std::vector<verify::SignalMove> moves;
+  bool inserted = false;
+  for (auto m : d.moves) {
+    if (!inserted && m.time >= time) {
+      moves.push_back({time, before + size, 0.0});
+      inserted = true;
+    }
+    if (m.time >= time) m.target += size;
+    moves.push_back(m);
+  }
+  if (!inserted) moves.push_back({time, before + size, 0.0});
+  d.moves = std::move(moves);
+}
+
+void apply_disturbance_shape(verify::Scenario& s, const DisturbanceShape& d) {
+  if (d.replace) s.disturbance = verify::Signal::constant(*d.replace);
+  if (d.scale) {
+    s.disturbance.initial_value *= *d.scale;
+    for (auto& m : s.disturbance.moves) m.target *= *d.scale;
+    for (auto& w : s.disturbance.sines) w.amplitude *= *d.scale;
+  }
+  if (d.step_time && !d.step) {
+    throw std::invalid_argument("campaign parameter 'scenario.disturbance_step_time' needs scenario.disturbance_step");
+  }
+  if (d.step) add_step(s.disturbance, d.step_time.value_or(0.0), *d.step);
+  if ((d.sine_frequency || d.sine_phase || d.sine_start) && !d.sine_amplitude) {
+    throw std::invalid_argument("campaign parameters 'scenario.disturbance_sine_*' need scenario.disturbance_sine_amplitude");
+  }
+  if (d.sine_amplitude) {
+    if (!d.sine_frequency || !(*d.sine_frequency > 0.0)) {
+      throw std::invalid_argument("campaign parameter 'scenario.disturbance_sine_frequency': expected a frequency > 0 [Hz] "
+                                  "with scenario.disturbance_sine_amplitude");
+    }
+    s.disturbance.sines.push_back({*d.sine_amplitude, *d.sine_frequency, d.sine_phase.value_or(0.0),
+                                   d.sine_start.value_or(0.0), std::numeric_limits<double>::infinity()});
+  }
+  s.disturbance.validate("campaign disturbance");
+}
+
+}  // namespace
+
+std::vector<double> envelope_grid() {
+  std::vector<double> g(kEnvelopePoints);
+  for (std::size_t k = 0; k < kEnvelopePoints; ++k) g[k] = static_cast<double>(k) / static_cast<double>(kEnvelopePoints - 1);
+  return g;
+}
+
 std::map<std::string, double> apply_sample_parameters(verify::Scenario& s, const std::map<std::string, double>& p) {
   std::map<std::string, double> rest;
+  DisturbanceShape shape;
   for (const auto& [name, value] : p) {
     if (name.rfind("plant.", 0) == 0) {
       s.parameter_overrides[name.substr(6)] = value;
@@ -41,17 +120,44 @@ std::map<std::string, double> apply_sample_parameters(verify::Scenario& s, const
       s.input_delay = value;
     } else if (name == "scenario.sensor_delay") {
       s.sensor_delay = value;
-    } else if (name == "scenario.disturbance") {
-      s.disturbance = verify::Signal::constant(value);
+    } else if (std::optional<double>* f = shape_field(shape, name)) {
+      *f = value;
     } else if (name.rfind("scenario.", 0) == 0) {
       throw std::invalid_argument("campaign parameter '" + name +
                                   "': unknown scenario field (known: scenario.noise_std, scenario.quantization_step, "
-                                  "scenario.input_delay, scenario.sensor_delay, scenario.disturbance)");
+                                  "scenario.input_delay, scenario.sensor_delay, scenario.disturbance, "
+                                  "scenario.disturbance_scale, scenario.disturbance_step, scenario.disturbance_step_time, "
+                                  "scenario.disturbance_sine_amplitude, scenario.disturbance_sine_frequency, "
+                                  "scenario.disturbance_sine_phase, scenario.disturbance_sine_start)");
     } else {
       rest[name] = value;
     }
   }
+  if (shape.any()) apply_disturbance_shape(s, shape);
   return rest;
+}
+
+std::vector<double> tracking_error_envelope(const verify::TimeSeries& series) {
+  const std::size_t n = series.size();
+  if (n == 0 || series.reference.size() != n || series.output.size() != n) return {};
+  const double t_end = series.time.back();
+  if (!std::isfinite(t_end) || !(t_end > 0.0)) return {};
+  std::vector<double> e;
+  e.reserve(kEnvelopePoints);
+  std::size_t i = 0;
+  for (const double u : envelope_grid()) {
+    const double t = u * t_end;
+    while (i + 1 < n && series.time[i + 1] < t) ++i;
+    const auto err = [&](std::size_t k) { return series.reference[k] - series.output[k]; };
+    if (i + 1 >= n || series.time[i] >= t) {
+      e.push_back(err(i));
+    } else {
+      const double t0 = series.time[i], t1 = series.time[i + 1];
+      const double w = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
+      e.push_back(err(i) + w * (err(i + 1) - err(i)));
+    }
+  }
+  return e;
 }
 
 verify::SampleOutcome sample_outcome(bool simulation_ok, const std::string& simulation_message,
@@ -85,6 +191,16 @@ verify::SampleOutcome sample_outcome(bool simulation_ok, const std::string& simu
   return o;
 }
 
+verify::SampleOutcome sample_outcome(bool simulation_ok, const std::string& simulation_message,
+                                     const verify::MetricTable& table,
+                                     const std::vector<verify::RequirementCheck>& checks,
+                                     const verify::TimeSeries& series) {
+  verify::SampleOutcome o = sample_outcome(simulation_ok, simulation_message, table, checks);
+  o.envelope_values = tracking_error_envelope(series);
+  if (!o.envelope_values.empty()) o.envelope_time_scale = series.time.back();
+  return o;
+}
+
 CampaignRun run_campaign_study(const CampaignSpec& spec, const verify::SampleEvaluator& evaluator, std::size_t samples,
                                unsigned threads, std::uint64_t seed, bool worst_case, bool progress) {
   CampaignRun run;
@@ -95,7 +211,7 @@ CampaignRun run_campaign_study(const CampaignSpec& spec, const verify::SampleEva
   o.seed = seed;
   o.keep_worst = spec.keep_worst;
   o.progress = progress;
-  run.campaign = verify::run_campaign(spec.set, evaluator, o);
+  run.campaign = verify::run_campaign(spec.set, evaluator, o, envelope_grid());
   if (spec.max_failure_probability && run.campaign.failure_upper_bound > *spec.max_failure_probability) {
     run.failures.push_back("campaign: failure probability <= " + num(run.campaign.failure_upper_bound) +
                            " (95 % Clopper-Pearson, " + std::to_string(run.campaign.failed) + " of " +
@@ -132,6 +248,23 @@ void add_campaign_to_report(emit::Report& report, const CampaignRun& run, std::v
                           num(m.p99), num(m.max)});
   }
   report.comparisons.push_back(stats);
+  const verify::Envelope& env = c.envelope;
+  if (env.count > 0) {
+    emit::Plot plot;
+    plot.title = "Campaign envelope of the tracking error reference - output (scenario " + run.scenario + ", " +
+                 std::to_string(env.count) + " samples)";
+    const bool timed = std::isfinite(env.time_scale);
+    plot.x_label = timed ? "time [s]" : "fraction of the run";
+    plot.y_label = "reference - output";
+    std::vector<double> x(env.grid);
+    if (timed) {
+      for (double& v : x) v *= env.time_scale;
+    }
+    plot.series.push_back({"min over the samples", x, env.min, emit::SeriesStyle::Line});
+    plot.series.push_back({"mean", x, env.mean, emit::SeriesStyle::Line});
+    plot.series.push_back({"max over the samples", x, env.max, emit::SeriesStyle::Line});
+    report.plots.push_back(std::move(plot));
+  }
   emit::Table worst;
   worst.caption = "Campaign: the worst samples (smallest requirement margin)";
   worst.header = {"sample", "margin", "verdict", "parameters"};
@@ -175,6 +308,23 @@ std::string campaign_json(const CampaignRun& run) {
                        {"std_dev", finite_or_null(m.std_dev)}, {"min", finite_or_null(m.min)}, {"p05", finite_or_null(m.p05)},
                        {"p50", finite_or_null(m.p50)}, {"p95", finite_or_null(m.p95)}, {"p99", finite_or_null(m.p99)},
                        {"max", finite_or_null(m.max)}});
+  }
+  if (c.envelope.count > 0) {
+    auto& e = j["envelope"];
+    e["signal"] = "reference - output";
+    e["samples"] = c.envelope.count;
+    const bool timed = std::isfinite(c.envelope.time_scale);
+    e["time_unit"] = timed ? "s" : "fraction of the run";
+    auto& t = e["time"] = nlohmann::ordered_json::array();
+    auto& lo = e["min"] = nlohmann::ordered_json::array();
+    auto& mean = e["mean"] = nlohmann::ordered_json::array();
+    auto& hi = e["max"] = nlohmann::ordered_json::array();
+    for (std::size_t g = 0; g < c.envelope.grid.size(); ++g) {
+      t.push_back(timed ? c.envelope.grid[g] * c.envelope.time_scale : c.envelope.grid[g]);
+      lo.push_back(finite_or_null(c.envelope.min[g]));
+      mean.push_back(finite_or_null(c.envelope.mean[g]));
+      hi.push_back(finite_or_null(c.envelope.max[g]));
+    }
   }
   auto& worst = j["worst"] = nlohmann::ordered_json::array();
   for (const auto& w : c.worst) {

@@ -489,20 +489,8 @@ PneumaticTuning tune_electropneumatic(const PneumaticDesignSpec& spec) {
 }
 
 RecipeOutcome design_electropneumatic(const PneumaticDesignSpec& spec) {
-  if (!spec.tuning.present) return run(spec, std::nullopt, true);
-  const PneumaticTuning t = tune_electropneumatic(spec);
-  if (t.result.best.empty()) {
-    RecipeOutcome out = run(spec, std::nullopt, true);
-    add_tuning_to_report(out.report, spec.tuning, t.result);
-    const std::string why = "tuning: no feasible point (" + t.result.initial_evaluation.reason + ")";
-    out.failures.push_back(why);
-    out.report.failures.push_back(why);
-    out.pass = false;
-    return out;
-  }
-  RecipeOutcome out = run(t.tuned, std::nullopt, true);
-  add_tuning_to_report(out.report, spec.tuning, t.result);
-  return out;
+  return design_with_tuning(spec, spec.tuning, &tune_electropneumatic,
+                            [](const PneumaticDesignSpec& s) { return run(s, std::nullopt, true); });
 }
 RecipeOutcome choose_electropneumatic_gains(const PneumaticDesignSpec& spec) { return run(spec, std::nullopt, false); }
 RecipeOutcome verify_electropneumatic(const PneumaticDesignSpec& spec, const emit::GainSet& gains) {

@@ -294,7 +294,8 @@ verify::SampleEvaluator electropneumatic_evaluator(const PneumaticDesignSpec& sp
     checks.push_back({"projection_excess", verify::Comparison::at_most, 1e-9});
     checks.push_back({"singular_samples", verify::Comparison::at_most, 0.0});
     // The comparison metrics (baseline_*, ratios) need the other law's run: not per sample.
-    return sample_outcome(true, "", table, verify::check_requirements(checks, table, verify::MissingMetric::skip).checks);
+    return sample_outcome(true, "", table, verify::check_requirements(checks, table, verify::MissingMetric::skip).checks,
+                          r.series);
   };
 }
 

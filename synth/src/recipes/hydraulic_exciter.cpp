@@ -492,17 +492,8 @@ std::pair<tune::TuningResult, ExciterDesignSpec> tune_hydraulic_exciter(const Ex
 }
 
 RecipeOutcome design_hydraulic_exciter(const ExciterDesignSpec& spec) {
-  if (!spec.tuning.present) return run(spec, std::nullopt, true);
-  const auto [result, tuned] = tune_hydraulic_exciter(spec);
-  RecipeOutcome out = run(result.best.empty() ? spec : tuned, std::nullopt, true);
-  add_tuning_to_report(out.report, spec.tuning, result);
-  if (result.best.empty()) {
-    const std::string why = "tuning: no feasible point (" + result.initial_evaluation.reason + ")";
-    out.failures.push_back(why);
-    out.report.failures.push_back(why);
-    out.pass = false;
-  }
-  return out;
+  return design_with_tuning(spec, spec.tuning, &tune_hydraulic_exciter,
+                            [](const ExciterDesignSpec& s) { return run(s, std::nullopt, true); });
 }
 RecipeOutcome choose_hydraulic_exciter_gains(const ExciterDesignSpec& spec) { return run(spec, std::nullopt, false); }
 RecipeOutcome verify_hydraulic_exciter(const ExciterDesignSpec& spec, const emit::GainSet& gains) {

@@ -304,7 +304,8 @@ verify::SampleEvaluator exciter_evaluator(const ExciterDesignSpec& spec, const r
     return sample_outcome(true, "", table,
                           verify::check_requirements(sc->has_checks ? sc->checks : spec.requirements, table,
                                                      verify::MissingMetric::fail)
-                              .checks);
+                              .checks,
+                          r.series);
   };
 }
 

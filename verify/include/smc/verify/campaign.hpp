@@ -48,8 +48,11 @@ struct SampleOutcome {
   std::vector<std::pair<std::string, double>> metrics;  ///< (name, value); fed to MetricStatistics
   std::string failure;                 ///< the first failure's text ("" if none)
   /// Optional: one signal on the campaign's envelope grid (exactly grid.size() values when
-  /// the grid is not empty; a sample with ok = false may leave it empty).
+  /// the grid is not empty; a sample that leaves it empty does not contribute).
   std::vector<double> envelope_values;
+  /// Optional: what the grid's unit maps to for this sample (e.g. its duration in seconds when
+  /// the grid is a fraction of the run), so the envelope can be drawn against time.
+  double envelope_time_scale = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Evaluates sample `index` at `parameters`. Called concurrently from several threads: it must
@@ -97,6 +100,9 @@ struct Envelope {
   std::vector<double> max;
   std::vector<double> mean;  ///< running sum in index order / count
   std::size_t count = 0;     ///< samples that contributed
+  /// The contributors' SampleOutcome::envelope_time_scale when they all agree (bit for bit),
+  /// else NaN.
+  double time_scale = std::numeric_limits<double>::quiet_NaN();
   bool empty() const { return grid.empty(); }
 };
 

@@ -9,7 +9,21 @@
 //   scenario.noise_std, scenario.quantization_step, scenario.input_delay, scenario.sensor_delay
 //                        the verify::Scenario fields of the same name
 //   scenario.disturbance a constant disturbance replacing the scenario's (the plant's units)
+//   scenario.disturbance_scale          multiplies the scenario's disturbance (all its values)
+//   scenario.disturbance_step, scenario.disturbance_step_time
+//                        a step of that size added at that time [s] (time default 0)
+//   scenario.disturbance_sine_amplitude, scenario.disturbance_sine_frequency [Hz],
+//   scenario.disturbance_sine_phase [rad], scenario.disturbance_sine_start [s]
+//                        a sinusoid added to the disturbance (frequency required with an
+//                        amplitude; phase and start default 0)
+// They compose in that order: replace, scale, then add the step and the sinusoid.
 // A recipe may accept more (its header says which).
+//
+// Envelopes: every recipe's evaluator reports the tracking error e = reference − output of
+// its run on kEnvelopePoints points evenly spread over the run (a fraction of the duration,
+// scaled back to seconds by the run's end time); the campaign keeps its pointwise min, max
+// and mean (verify::Envelope) and the report draws them.
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -19,10 +33,16 @@
 #include "smc/synth/emit/report.hpp"
 #include "smc/verify/campaign.hpp"
 #include "smc/verify/scenario.hpp"
+#include "smc/verify/time_series.hpp"
 #include "smc/verify/uncertainty.hpp"
 #include "smc/verify/worst_case.hpp"
 
 namespace smc::synth::recipes {
+
+/// Points of the campaign envelope's grid (fractions 0, 1/200, …, 1 of the run).
+inline constexpr std::size_t kEnvelopePoints = 201;
+/// The grid itself: k / (kEnvelopePoints − 1).
+std::vector<double> envelope_grid();
 
 struct CampaignSpec {
   bool present = false;              ///< a [campaign] table was given
@@ -74,5 +94,15 @@ std::map<std::string, double> apply_sample_parameters(verify::Scenario& scenario
 verify::SampleOutcome sample_outcome(bool simulation_ok, const std::string& simulation_message,
                                      const verify::MetricTable& table,
                                      const std::vector<verify::RequirementCheck>& checks);
+/// The same, plus the envelope signal: the tracking error reference − output of `series`
+/// linearly interpolated at u · t_end for u on envelope_grid() (t_end = the last sample's
+/// time, the time scale). A series without samples, with a non-finite or non-positive end
+/// time, or whose reference/output columns are not filled adds no envelope.
+verify::SampleOutcome sample_outcome(bool simulation_ok, const std::string& simulation_message,
+                                     const verify::MetricTable& table,
+                                     const std::vector<verify::RequirementCheck>& checks,
+                                     const verify::TimeSeries& series);
+/// The tracking-error envelope of a series on envelope_grid() (empty if it has none, see above).
+std::vector<double> tracking_error_envelope(const verify::TimeSeries& series);
 
 }  // namespace smc::synth::recipes

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "smc/synth/emit/report.hpp"
+#include "smc/synth/recipes/outcome.hpp"
 #include "smc/synth/tune/tuner.hpp"
 #include "smc/verify/campaign.hpp"
 #include "smc/verify/uncertainty.hpp"
@@ -41,6 +42,31 @@ double tuning_objective(const TuningSpec& tuning, const verify::SampleOutcome& o
 
 /// The tuning tables (gains before/after, objective, trace) and a note into the report.
 void add_tuning_to_report(emit::Report& report, const TuningSpec& tuning, const tune::TuningResult& result);
+
+/// Side by side, the design file's values and the tuned ones on the same scenarios and the same
+/// campaign: every scenario metric of `tuned` next to the same metric of `design_file`, and
+/// the campaign's p50 / p95 / max per metric (when both reports have a campaign table).
+emit::Table tuning_comparison(const emit::Report& design_file, const emit::Report& tuned);
+
+/// The end of design_<recipe> with a [tuning] table: `design_file_run` is the full run (with
+/// its scenarios and campaign) of the design file's values, `tuned_run` the same for the tuned
+/// values (ignored when the search found no feasible point). Returns the tuned run with the
+/// tuning tables and the comparison; or, with no feasible point, the design file's run with
+/// the tuning tables and the refusal "tuning: no feasible point (…)" (so nothing is emitted).
+RecipeOutcome conclude_tuning(const TuningSpec& tuning, const tune::TuningResult& result, RecipeOutcome design_file_run,
+                              RecipeOutcome tuned_run);
+
+/// design_<recipe> for a recipe with a [tuning] table: runs `design(spec)` as is when the
+/// table is absent, else `search(spec)` (a pair of the TuningResult and the tuned spec, e.g.
+/// tune_design's) and both full runs, concluded by conclude_tuning.
+template <class Spec, class Search, class Design>
+RecipeOutcome design_with_tuning(const Spec& spec, const TuningSpec& tuning, Search search, Design design) {
+  if (!tuning.present) return design(spec);
+  auto [result, tuned] = search(spec);
+  RecipeOutcome design_file_run = design(spec);
+  RecipeOutcome tuned_run = result.best.empty() ? RecipeOutcome{} : design(tuned);
+  return conclude_tuning(tuning, result, std::move(design_file_run), std::move(tuned_run));
+}
 
 /// The tuning loop of a recipe: for each candidate x, the spec with x set (`set_value(spec,
 /// name, value)`), its certificates (`choose(spec)` must pass: a hard constraint), then the
