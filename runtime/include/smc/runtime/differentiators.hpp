@@ -15,6 +15,9 @@
 // The first sample after reset() initialises η = z0 = f and v = z1 = 0.
 // No heap, no exceptions, constant time; a non-finite input leaves the state unchanged and
 // returns the last estimate; an update that overflows restarts the differentiator (estimate 0).
+// Either event (and a step() before a successful setup()) sets a sticky fault flag that
+// only reset() clears, like the controllers' (so a caller can tell a held estimate from a
+// measured one).
 #include <cmath>
 
 #include "smc/runtime/numeric.hpp"
@@ -34,14 +37,19 @@ class AtanDifferentiator {
     reset();
     return ok_;
   }
+  /// Restarts (the next sample initialises η = f) and clears the fault flag.
   void reset() noexcept {
     eta_ = 0.0;
     v_ = 0.0;
     started_ = false;
+    fault_ = false;
   }
-  /// One sample of f; returns the estimate of ḟ.
+  /// One sample of f; returns the estimate of ḟ, |v| ≤ α π/2.
   double step(double f) noexcept {
-    if (!ok_ || !is_finite(f)) return v_;
+    if (!ok_ || !is_finite(f)) {
+      fault_ = true;
+      return v_;
+    }
     if (!started_) {
       eta_ = f;
       started_ = true;
@@ -49,15 +57,22 @@ class AtanDifferentiator {
     const double w = -alpha_ * std::atan(gamma_ * (eta_ - f));
     eta_ += ts_ * w;
     v_ += filter_ * (w - v_);
-    if (!is_finite(eta_) || !is_finite(v_)) reset();  // overflow: restart at the next sample
+    if (!is_finite(eta_) || !is_finite(v_)) restart();  // overflow: restart at the next sample
     return v_;
   }
   double estimate() const noexcept { return v_; }
+  /// Sticky: a non-finite input, an overflow restart or a step() while not set up.
+  bool fault() const noexcept { return fault_; }
 
  private:
+  void restart() noexcept {
+    reset();
+    fault_ = true;
+  }
+
   double alpha_ = 0.0, gamma_ = 0.0, ts_ = 0.0, filter_ = 0.0;
   double eta_ = 0.0, v_ = 0.0;
-  bool ok_ = false, started_ = false;
+  bool ok_ = false, started_ = false, fault_ = false;
 };
 
 class LevantDifferentiator {
@@ -73,13 +88,19 @@ class LevantDifferentiator {
     reset();
     return ok_;
   }
+  /// Restarts (the next sample initialises z0 = f) and clears the fault flag.
   void reset() noexcept {
     z0_ = 0.0;
     z1_ = 0.0;
     started_ = false;
+    fault_ = false;
   }
+  /// One sample of f; returns z1 ≈ ḟ (|Δz1| ≤ λ0 L Ts per sample).
   double step(double f) noexcept {
-    if (!ok_ || !is_finite(f)) return z1_;
+    if (!ok_ || !is_finite(f)) {
+      fault_ = true;
+      return z1_;
+    }
     if (!started_) {
       z0_ = f;
       started_ = true;
@@ -90,15 +111,22 @@ class LevantDifferentiator {
     const double dz1 = -kLambda0 * l_ * sg;
     z0_ += ts_ * dz0;
     z1_ += ts_ * dz1;
-    if (!is_finite(z0_) || !is_finite(z1_)) reset();  // overflow: restart at the next sample
+    if (!is_finite(z0_) || !is_finite(z1_)) restart();  // overflow: restart at the next sample
     return z1_;
   }
   double estimate() const noexcept { return z1_; }
+  /// Sticky: a non-finite input, an overflow restart or a step() while not set up.
+  bool fault() const noexcept { return fault_; }
 
  private:
+  void restart() noexcept {
+    reset();
+    fault_ = true;
+  }
+
   double l_ = 0.0, sqrt_l_ = 0.0, ts_ = 0.0;
   double z0_ = 0.0, z1_ = 0.0;
-  bool ok_ = false, started_ = false;
+  bool ok_ = false, started_ = false, fault_ = false;
 };
 
 }  // namespace smc::runtime

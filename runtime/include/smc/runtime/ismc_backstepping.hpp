@@ -23,7 +23,8 @@
 //
 // Runtime guarantees: no heap, no exceptions, no I/O, constant time, never NaN out. A
 // non-finite input or an overflowing update gives a hold sample: uh = 0 (valve centred),
-// state kept, sticky fault flag until reset().
+// state kept (z_I and the differentiator are only advanced by valid samples), sticky
+// fault flag until reset().
 #include <cmath>
 
 #include "smc/runtime/differentiators.hpp"
@@ -184,14 +185,18 @@ class IsmcBackstepping {
     const double e1 = x.position - r.position, e2 = x.velocity - r.velocity;
     const double a2 = g.damping / g.mass;
     const bool integral = g.surface == ExciterSurface::integral;
-    if (integral && !started_) z_i_ = -e2;  // s(0) = 0
+    // Candidate states, committed only if the sample is valid (a hold sample keeps them all:
+    // z_I, and the differentiators, which are advanced on copies).
+    const double z_i = integral && !started_ ? -e2 : z_i_;  // s(0) = 0
+    AtanDifferentiator atan_next = atan_;
+    LevantDifferentiator levant_next = levant_;
     // (28) / the conventional equivalent control, and the sliding variable.
     const double un = integral ? g.mass * (-g.n1 * e1 - g.n2 * e2 + g.gravity + a2 * x.velocity + r.acceleration)
                                : g.mass * (g.gravity + a2 * x.velocity + r.acceleration - g.lambda * e2);
-    const double s = integral ? e2 + z_i_ : e2 + g.lambda * e1;
+    const double s = integral ? e2 + z_i : e2 + g.lambda * e1;
     const double u = un - g.rho * sat_unit(s / g.phi);
     // Backstepping on the force.
-    const double u_dot = g.differentiator == ExciterDifferentiator::atan_smd ? atan_.step(u) : levant_.step(u);
+    const double u_dot = g.differentiator == ExciterDifferentiator::atan_smd ? atan_next.step(u) : levant_next.step(u);
     const double force = x.pressure_1 * g.area_1 - x.pressure_2 * g.area_2;
     const double ee = force - u;
     const double v1 = g.volume_1 + g.area_1 * x.position, v2 = g.volume_2 - g.area_2 * x.position;
@@ -205,7 +210,9 @@ class IsmcBackstepping {
     }
     const double uh = saturate(v, -g.u_max, g.u_max);
     saturated_ = uh != v;
-    if (integral) z_i_ += g.ts * (g.n1 * e1 + g.n2 * e2);
+    atan_ = atan_next;
+    levant_ = levant_next;
+    z_i_ = integral ? z_i + g.ts * (g.n1 * e1 + g.n2 * e2) : z_i;
     if (!is_finite(z_i_)) z_i_ = 0.0;
     started_ = true;
     s_ = s;

@@ -10,7 +10,11 @@
 // (n = 4: ẋ4 = ω(x3 − x4), ẍ4 = ω²(x2 − 2x3 + x4), x4''' = ω³(x1 − 3x2 + 3x3 − x4)).
 // The update is the exact zero-order-hold discretisation: with δ_k = x_k − r,
 //   δ_k(t + T) = e^{−ωT} Σ_{j ≤ k} δ_j(t) (ωT)^{k−j}/(k−j)!.
-// No heap, no exceptions, constant time; a non-finite target holds the previous one.
+// No heap, no exceptions, constant time. A non-finite target holds the previous one; a finite
+// target so far from the states that the update (or a derivative of the new states)
+// overflows is rejected the same way: the states do not move, so the output and its
+// derivatives are always finite. Either event (and a step() before a successful setup())
+// sets a sticky fault flag that reset() clears.
 #include "smc/runtime/numeric.hpp"
 
 #include <cmath>
@@ -41,28 +45,56 @@ class LagCascadeReference {
   }
   bool is_set_up() const noexcept { return ok_; }
 
-  /// All states at rest at `value` (and the held target).
+  /// All states at rest at `value` (and the held target); clears the fault flag.
   void reset(double value) noexcept {
     const double v = is_finite(value) ? value : 0.0;
     for (double& x : x_) x = v;
     target_ = v;
+    fault_ = false;
   }
 
   /// Takes the new target (held for the coming period), returns the reference at the current
   /// time and advances the states by one period.
   ReferenceSample step(double target) noexcept {
-    if (is_finite(target)) target_ = target;
-    const ReferenceSample now = sample();
-    if (!ok_) return now;
+    if (!ok_) {
+      fault_ = true;
+      return sample();
+    }
+    const double previous_target = target_;
+    if (is_finite(target)) {
+      target_ = target;
+    } else {
+      fault_ = true;
+    }
+    ReferenceSample now = sample();
+    if (!finite(now)) {  // the new target overflows the rate of a single lag: reject it
+      target_ = previous_target;
+      fault_ = true;
+      now = sample();
+    }
     double delta[4];
+    double next[4] = {x_[0], x_[1], x_[2], x_[3]};
+    bool overflow = false;
     for (int k = 0; k < order_; ++k) delta[k] = x_[k] - target_;
     for (int k = 0; k < order_; ++k) {
       double sum = 0.0;
       for (int j = 0; j <= k; ++j) sum += coefficient_[k - j] * delta[j];
-      x_[k] = target_ + sum;
+      next[k] = target_ + sum;
+      overflow = overflow || !is_finite(delta[k]) || !is_finite(next[k]);
+    }
+    const double held[4] = {x_[0], x_[1], x_[2], x_[3]};
+    for (int k = 0; k < 4; ++k) x_[k] = next[k];
+    if (overflow || !finite(sample())) {  // keep the states (and the target) that were finite
+      for (int k = 0; k < 4; ++k) x_[k] = held[k];
+      target_ = previous_target;
+      fault_ = true;
+      now = sample();  // the rate of a single lag must not see the rejected target
     }
     return now;
   }
+
+  /// Sticky: a non-finite or overflowing target was rejected, or step() ran while not set up.
+  bool fault() const noexcept { return fault_; }
 
   /// The current output and its derivatives, from the states (and the held target for the
   /// rate of a single lag).
@@ -98,12 +130,17 @@ class LagCascadeReference {
   }
 
  private:
+  static bool finite(const ReferenceSample& s) noexcept {
+    return is_finite(s.value) && is_finite(s.rate) && is_finite(s.acceleration) && is_finite(s.jerk);
+  }
+
   double x_[4] = {0.0, 0.0, 0.0, 0.0};
   double coefficient_[4] = {1.0, 0.0, 0.0, 0.0};
   double omega_ = 1.0;
   double target_ = 0.0;
   int order_ = 1;
   bool ok_ = false;
+  bool fault_ = false;
 };
 
 }  // namespace smc::runtime
