@@ -3,6 +3,7 @@
 // storage easy_sdp() would allocate); parameters come from SolverOptions, never from a
 // param.csdp file, and printlevel is 0 so that nothing is printed.
 #include "smc/synth/lmi/csdp_backend.hpp"
+#include "smc/synth/lmi/fault_injection.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -480,10 +481,16 @@ SdpSolution CsdpBackend::solve(const SdpData& sdp, const SolverOptions& options)
 }
 
 std::unique_ptr<SdpBackend> make_backend(Backend backend) {
+  std::unique_ptr<SdpBackend> b;
   switch (backend) {
-    case Backend::Csdp: return std::make_unique<CsdpBackend>();
+    case Backend::Csdp: b = std::make_unique<CsdpBackend>(); break;
   }
-  throw std::invalid_argument("lmi: unknown backend");
+  if (!b) throw std::invalid_argument("lmi: unknown backend");
+  // Process-wide fault-injection hook (fault_injection.hpp): SMCSYNTH_INJECT_SOLVER_FAILURE.
+  if (const auto fault = solver_fault_from_environment()) {
+    return std::make_unique<FaultInjectionBackend>(std::move(b), *fault);
+  }
+  return b;
 }
 
 }  // namespace smc::synth::lmi

@@ -74,6 +74,25 @@ std::string worst_check(const Result& r) {
   return {};
 }
 
+/// "y(i) = nan" / "X block b (i,j) = inf" for the first non-finite entry, or "".
+std::string first_non_finite(const SdpSolution& s) {
+  for (Index i = 0; i < s.y.size(); ++i) {
+    if (!std::isfinite(s.y(i))) return "a non-finite point: y(" + std::to_string(i + 1) + ") = " + fmt(s.y(i));
+  }
+  for (std::size_t b = 0; b < s.X.size(); ++b) {
+    const Eigen::MatrixXd& X = s.X[b];
+    for (Index j = 0; j < X.cols(); ++j) {
+      for (Index i = 0; i < X.rows(); ++i) {
+        if (!std::isfinite(X(i, j))) {
+          return "a non-finite dual matrix: X block " + std::to_string(b + 1) + " (" + std::to_string(i + 1) + "," +
+                 std::to_string(j + 1) + ") = " + fmt(X(i, j));
+        }
+      }
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 Result Problem::solve(const SolverOptions& options) const { return solve(options, nullptr); }
@@ -102,6 +121,16 @@ Result Problem::solve(const SolverOptions& options, const SdpBackend* backend) c
   }
   const bool have_dual = s.X.size() == L.sdp.blocks.size();
 
+  // A backend that returns NaN/Inf anywhere has broken down, whatever its verdict: nothing
+  // it returned is used (not even a point that would pass the re-check).
+  const std::string non_finite = first_non_finite(s);
+  if (!non_finite.empty()) {
+    r.status = Status::NumericalFailure;
+    r.certified = false;
+    r.message = "numerical failure: the backend returned " + non_finite + " (verdict: " + s.message + ")";
+    return r;
+  }
+
   switch (s.outcome) {
     case SdpOutcome::NumericalFailure:
       r.status = Status::NumericalFailure;
@@ -114,8 +143,10 @@ Result Problem::solve(const SolverOptions& options, const SdpBackend* backend) c
         r.message = "infeasible: the backend's Farkas certificate checks (" + r.dual_evidence->summary() + ")";
       } else {
         r.status = Status::Inaccurate;
-        r.message = "the backend reports infeasibility but its certificate does not check" +
-                    (r.dual_evidence ? " (" + r.dual_evidence->summary() + ")" : std::string());
+        r.message = "inaccurate: the backend reports infeasibility but " +
+                    (r.dual_evidence ? "its certificate does not check (" + r.dual_evidence->summary() + ")"
+                                     : std::string("returns no certificate")) +
+                    " (backend: " + s.message + ")";
       }
       return r;
     }
@@ -140,15 +171,19 @@ Result Problem::solve(const SolverOptions& options, const SdpBackend* backend) c
 
   if (L.feasp) {
     const double t = *r.t_star;
+    const double gap_slack =
+        solved ? 10.0 * options.gap_tolerance * (1.0 + std::fabs(s.primal_objective)) : 0.0;
+    const bool dual_confirms = r.dual_evidence && r.dual_evidence->valid &&
+                               r.dual_evidence->value >= -options.feasp_tolerance - gap_slack;
     // A point that passes the independent re-check is feasible whatever t* says (the
     // certificate is the proof); "infeasible" below means LMI Lab's verdict t* ≥ −tol.
     if (r.certified && t < 0.0) {
       r.status = Status::Feasible;
       r.message = "feasible: every constraint re-checked at the returned point (t* = " + fmt(t) + ")" + accuracy_note;
-    } else if (t >= -options.feasp_tolerance &&
-               (solved || (r.dual_evidence && r.dual_evidence->valid && r.dual_evidence->value >= -options.feasp_tolerance))) {
-      // Solved to full accuracy, or with reduced accuracy but a checked dual bound that
-      // itself shows t + ρ‖x‖∞ ≥ −tol.
+    } else if (t >= -options.feasp_tolerance && dual_confirms) {
+      // The backend's t* ≥ −tol is confirmed by its dual point, checked independently: the
+      // dual bound shows t + ρ‖x‖∞ ≥ −tol (up to the requested gap when the backend
+      // claims full accuracy). The backend's verdict alone is never taken for a proof.
       r.status = Status::Infeasible;
       r.certified = false;
       std::string bound;
@@ -166,7 +201,16 @@ Result Problem::solve(const SolverOptions& options, const SdpBackend* backend) c
       r.status = Status::Inaccurate;
       r.certified = false;
       const std::string why = worst_check(r);
-      r.message = "inaccurate: t* = " + fmt(t) + (why.empty() ? std::string() : "; " + why) + accuracy_note;
+      std::string dual;
+      if (t >= -options.feasp_tolerance) {
+        dual = !r.dual_evidence ? "; no dual point to confirm t* ≥ −" + fmt(options.feasp_tolerance)
+               : !r.dual_evidence->valid
+                   ? "; the dual point does not check (" + r.dual_evidence->summary() + ")"
+                   : "; the dual bound " + fmt(r.dual_evidence->value) + " < −" + fmt(options.feasp_tolerance) +
+                         " contradicts t* (primal and dual disagree)";
+      }
+      r.message = "inaccurate: t* = " + fmt(t) + (why.empty() ? std::string() : "; " + why) + dual +
+                  (solved ? " (backend: " + s.message + ")" : accuracy_note);
     }
     return r;
   }
@@ -177,12 +221,21 @@ Result Problem::solve(const SolverOptions& options, const SdpBackend* backend) c
                   "(decision variable " + L.unbounded_direction + ")";
       return r;
     }
+    if (has_objective() && !solved) {
+      // The point is feasible (re-checked), but the backend did not reach the optimum: its
+      // objective is only an upper bound, not the answer to min cᵀx.
+      r.status = Status::Inaccurate;
+      r.certified = false;
+      r.message = "inaccurate: the point passes the re-check, but the backend stopped before the optimum "
+                  "(objective " + fmt(*r.objective) + " is an upper bound only; backend: " + s.message + ")";
+      return r;
+    }
     r.status = Status::Feasible;
     r.message = (has_objective() ? "solved: objective " + fmt(*r.objective) + ", " : std::string("feasible: ")) +
                 "every constraint re-checked at the returned point" + accuracy_note;
   } else {
     r.status = Status::Inaccurate;
-    r.message = "inaccurate: " + worst_check(r) + accuracy_note;
+    r.message = "inaccurate: " + worst_check(r) + " (backend: " + s.message + ")";
   }
   return r;
 }

@@ -508,7 +508,14 @@ bool dare_by_doubling(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, c
     out.pencil_eigs(k) = z;
     out.pencil_eigs(n + k) = z == 0.0 ? std::complex<double>(kInf, 0.0) : 1.0 / z;
   }
-  if (out.status == RiccatiStatus::Solved && !diagnose_cause &&
+  if (out.status == RiccatiStatus::Solved && !(out.rcond >= kEps)) {
+    // The basis [I; X] of the stable subspace is singular to working precision (‖X‖ ≳ 1/eps):
+    // X is not determined by the data in double precision, whatever the residual says. The
+    // Schur method refuses the same situation (SB02OD INFO = 6), so doubling must too.
+    out.status = RiccatiStatus::Inaccurate;
+    out.message = "rcond of the stable subspace basis " + num(out.rcond) +
+                  " < eps: X is not determined to working precision (‖X‖ ≈ 1/rcond)";
+  } else if (out.status == RiccatiStatus::Solved && !diagnose_cause &&
       out.closed_loop_margin() > options.doubling_max_spectral_radius) {
     // Near the unit circle the doubling error grows like 1/(1 − ρ²) (the Stein operator's
     // separation) while the residual stays small: let the Schur method answer.
@@ -519,8 +526,8 @@ bool dare_by_doubling(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, c
   return out.status == RiccatiStatus::Solved;
 }
 
-RiccatiResult solve(Kind kind, const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in, const MatrixXd& R_in,
-                    const MatrixXd& S_in, const RiccatiOptions& options) {
+RiccatiResult solve_unfaulted(Kind kind, const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in,
+                              const MatrixXd& R_in, const MatrixXd& S_in, const RiccatiOptions& options) {
   const MatrixXd S = check_problem(A, B, Q_in, R_in, S_in);
   options.validate();
   const MatrixXd Q = sym(Q_in);
@@ -613,6 +620,49 @@ RiccatiResult solve(Kind kind, const MatrixXd& A, const MatrixXd& B, const Matri
     out.asymmetry = znorm > 0.0 && Z.allFinite() ? (Z - Z.transpose()).norm() / znorm : 0.0;
   }
   finish(kind, A, B, Q, R, S, sym(X), options, true, options.newton_trigger * static_cast<double>(n) * kEps, out);
+  return out;
+}
+
+/// Spoils a computed answer with `fault` and re-runs the checks it must fail
+/// (fault_injection.hpp). A result without X is returned unchanged.
+void apply_fault(RiccatiFault fault, Kind kind, const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in,
+                 const MatrixXd& R_in, const MatrixXd& S_in, const RiccatiOptions& options, RiccatiResult& out) {
+  if (out.X.size() == 0) return;
+  const std::string tag = "injected fault '" + std::string(to_string(fault)) + "' (" + kInjectRiccatiFailureVariable + ")";
+  switch (fault) {
+    case RiccatiFault::Nan:
+      out.residual = std::numeric_limits<double>::quiet_NaN();
+      fail_with(out, RiccatiStatus::NumericalFailure, "X is not finite (X(1,1) = nan)", tag);
+      return;
+    case RiccatiFault::NoStabilizing:
+      fail_with(out, RiccatiStatus::NoStabilizingSolution,
+                "the Riccati pencil has an eigenvalue on " + boundary_name(kind), tag);
+      return;
+    case RiccatiFault::Inaccurate: {
+      const MatrixXd S = check_problem(A, B, Q_in, R_in, S_in);
+      MatrixXd X = out.X;
+      X(0, 0) += 1e-3 * std::max(1.0, X.norm());
+      RiccatiOptions no_newton = options;
+      no_newton.max_newton_steps = 0;
+      out.newton_steps = 0;
+      finish(kind, A, B, sym(Q_in), sym(R_in), S, X, no_newton, false, kInf, out);
+      if (out.status == RiccatiStatus::Solved) {
+        // The perturbed X still meets residual_tolerance (only possible with a loose
+        // tolerance): the fault is still reported as an inaccurate answer.
+        out.status = RiccatiStatus::Inaccurate;
+        out.message = "relative residual " + num(out.residual) + " after the perturbation";
+      }
+      out.message = tag + ": " + out.message;
+      return;
+    }
+  }
+}
+
+RiccatiResult solve(Kind kind, const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in, const MatrixXd& R_in,
+                    const MatrixXd& S_in, const RiccatiOptions& options) {
+  RiccatiResult out = solve_unfaulted(kind, A, B, Q_in, R_in, S_in, options);
+  const std::optional<RiccatiFault> fault = options.inject_fault ? options.inject_fault : riccati_fault_from_environment();
+  if (fault) apply_fault(*fault, kind, A, B, Q_in, R_in, S_in, options, out);
   return out;
 }
 

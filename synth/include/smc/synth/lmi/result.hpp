@@ -43,7 +43,10 @@ struct Result {
   SolverReport solver;
   PresolveReport presolve;
   std::vector<ConstraintCheck> checks;  ///< one per user constraint, same order
-  bool certified = false;         ///< every constraint holds with its declared margin at x
+  /// Every constraint holds with its declared margin at x and the verdict rests on it
+  /// (Feasible, or Unbounded with a feasible point); false for Inaccurate, Infeasible and
+  /// NumericalFailure even when the checks of the returned point pass.
+  bool certified = false;
   double min_relative_margin = 0.0;  ///< min over constraints of λ_min/max(1,‖G‖)
   /// Dual evidence from the backend's dual point, checked independently:
   /// a lower bound on the optimum (feasp: on t* + ρ‖x‖∞) or an infeasibility ray.

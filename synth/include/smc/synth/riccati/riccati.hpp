@@ -19,8 +19,11 @@
 #include <Eigen/Dense>
 
 #include <complex>
+#include <optional>
 #include <string>
 #include <string_view>
+
+#include "smc/synth/riccati/fault_injection.hpp"
 
 namespace smc::synth::riccati {
 
@@ -102,6 +105,9 @@ struct RiccatiOptions {
   /// that rounding splits by more than this (double eigenvalues can move by ~√eps) is
   /// treated as a nearby solvable problem: Solved, with a small rcond and a large ‖X‖.
   double boundary_tolerance = 1e-10;
+  /// Testing only: spoil the answer with this fault (fault_injection.hpp); unset = the
+  /// process-wide SMCSYNTH_INJECT_RICCATI_FAILURE hook decides (normally: no fault).
+  std::optional<RiccatiFault> inject_fault;
   void validate() const;  ///< throws std::invalid_argument naming the field
 };
 
