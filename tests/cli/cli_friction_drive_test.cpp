@@ -93,6 +93,30 @@ TEST_F(FrictionDriveDesign, VerifyAndSimulateUseTheGains) {
       << text.substr(0, 200);
 }
 
+TEST(FrictionDriveTuned, TuningTableImprovesTheKickedSettlingAndTheDesignPasses) {
+  const std::string dir = make_temp_dir();
+  const std::string file = std::string(SMCSYNTH_SOURCE_DIR) + "/examples/friction_drive_tuned.toml";
+  const auto r = run_synth({"design", file, "-o", dir});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  const auto doc = report_of(dir);
+  EXPECT_EQ(doc.at("verdict"), "pass");
+  for (const auto& c : doc["certificates"]) EXPECT_EQ(c.at("holds"), true) << c.dump();
+  const auto gains = nlohmann::json::parse(read_text(dir + "/gains.json")).at("gains");
+  const double kp = gains.at("kp").get<double>(), ki = gains.at("ki").get<double>();
+  EXPECT_TRUE(kp != 0.5 || ki != 0.5) << "the design file's gains are the start, not the result";
+  EXPECT_GE(kp, 0.1);
+  EXPECT_LE(kp, 2.0);
+  EXPECT_GE(ki, 0.1);
+  EXPECT_LE(ki, 2.0);
+  const std::string md = read_text(dir + "/report.md");
+  EXPECT_NE(md.find("Tuning: the design file's values against the tuned ones"), std::string::npos) << md;
+  EXPECT_NE(md.find("tuning: improved"), std::string::npos);
+  // The tuned gains verify against the design file.
+  const auto ok = run_synth({"verify", dir + "/gains.json", "--design", file});
+  EXPECT_EQ(ok.exit_code, 0) << describe(ok);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(FrictionDriveKinematic, ThmOneLawPassesWithItsLyapunovFunctionAndRejectsTheTorque) {
   const std::string dir = make_temp_dir();
   const auto r = run_synth({"design", std::string(SMCSYNTH_SOURCE_DIR) + "/examples/friction_drive_kinematic.toml", "-o", dir});

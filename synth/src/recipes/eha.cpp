@@ -379,7 +379,71 @@ RecipeOutcome run(const EhaDesignSpec& spec, const std::optional<emit::GainSet>&
 
 }  // namespace
 
-RecipeOutcome design_eha(const EhaDesignSpec& spec) { return run(spec, std::nullopt, true); }
+const std::vector<std::string>& eha_tunable() {
+  static const std::vector<std::string> names = {"surface.Q11",         "surface.Q22",          "surface.Q33",
+                                                 "controller.epsilon",  "controller.beta_margin", "controller.gamma",
+                                                 "controller.beta"};
+  return names;
+}
+
+namespace {
+/// The diagonal index of "surface.Q11" … "surface.Q33", −1 for another name.
+int q_index(const std::string& name) {
+  for (int i = 0; i < 3; ++i) {
+    if (name == "surface.Q" + std::to_string(i + 1) + std::to_string(i + 1)) return i;
+  }
+  return -1;
+}
+}  // namespace
+
+double eha_design_value(const EhaDesignSpec& spec, const std::string& name) {
+  if (const int i = q_index(name); i >= 0) return spec.Q(i, i);
+  if (name == "controller.epsilon") return spec.epsilon;
+  if (name == "controller.beta_margin") return spec.beta_margin;
+  if (name == "controller.gamma") return spec.gamma;
+  if (name == "controller.beta") return spec.beta.value_or(std::numeric_limits<double>::quiet_NaN());
+  throw std::invalid_argument("tuning: '" + name + "' is not a tunable eha design value");
+}
+
+void set_eha_design_value(EhaDesignSpec& spec, const std::string& name, double value) {
+  const auto require = [&](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument("tuning: " + name + " = " + num(value) + ": expected " + what);
+  };
+  if (const int i = q_index(name); i >= 0) {
+    require(value > 0.0 && std::isfinite(value), "a finite value > 0");
+    spec.Q(i, i) = value;
+  } else if (name == "controller.epsilon") {
+    require(value > 0.0 && std::isfinite(value), "a finite value > 0 [m/s^2]");
+    spec.epsilon = value;
+  } else if (name == "controller.beta_margin") {
+    require(value >= 1.0 && value <= 1.5, "1 <= value <= 1.5");
+    spec.beta_margin = value;
+  } else if (name == "controller.gamma") {
+    require(value > 0.0 && value <= 1.0, "0 < value <= 1");
+    spec.gamma = value;
+  } else if (name == "controller.beta") {
+    require(value >= 1.0 && value < kSqrt3, "1 <= value < sqrt(3)");
+    spec.beta = value;
+  } else {
+    throw std::invalid_argument("tuning: '" + name + "' is not a tunable eha design value");
+  }
+}
+
+EhaTuning tune_eha(const EhaDesignSpec& spec) {
+  EhaDesignSpec base = spec;
+  base.campaign = CampaignSpec{};
+  base.tuning = TuningSpec{};
+  auto [result, tuned] = tune_design(
+      base, spec.tuning, spec.campaign.set, &set_eha_design_value,
+      [](const EhaDesignSpec& s) { return run(s, std::nullopt, false); }, &eha_sample_evaluator);
+  tuned.campaign = spec.campaign;
+  return {std::move(result), std::move(tuned)};
+}
+
+RecipeOutcome design_eha(const EhaDesignSpec& spec) {
+  return design_with_tuning(spec, spec.tuning, &tune_eha,
+                            [](const EhaDesignSpec& s) { return run(s, std::nullopt, true); });
+}
 
 RecipeOutcome choose_eha_gains(const EhaDesignSpec& spec) { return run(spec, std::nullopt, false); }
 

@@ -176,6 +176,27 @@ EhaDesignSpec read_eha_design(const std::string& path) {
     for (const auto& sc : s.scenarios) names.push_back(sc.name);
     s.campaign = detail::read_campaign_section(
         root, [&s](const std::map<std::string, double>& o) { (void)eha_plant_parameters(s, o); }, names);
+    s.tuning = detail::read_tuning_section(root, eha_tunable(), names);
+    for (auto& g : s.tuning.gains) {
+      const auto within = [&](bool ok, const std::string& range) {
+        if (!ok) root.fail("tuning", g.name + ": [low, high] must lie in " + range);
+      };
+      if (g.name == "controller.beta" && !s.beta) {
+        root.fail("tuning", "controller.beta must be given in [controller] to be tuned (its design value is the start; "
+                            "otherwise tune controller.beta_margin)");
+      }
+      if (g.name == "controller.beta_margin" && s.beta) {
+        root.fail("tuning", "controller.beta_margin has no effect with a fixed controller.beta (tune controller.beta instead)");
+      }
+      if (g.name == "controller.beta_margin") within(g.low >= 1.0 && g.high <= 1.5, "[1, 1.5]");
+      if (g.name == "controller.gamma") within(g.low > 0.0 && g.high <= 1.0, "(0, 1]");
+      if (g.name == "controller.beta") within(g.low >= 1.0 && g.high < std::sqrt(3.0), "[1, sqrt(3))");
+      if (g.name == "controller.epsilon" || g.name.rfind("surface.Q", 0) == 0) within(g.low > 0.0, "(0, inf)");
+      g.initial = eha_design_value(s, g.name);
+      if (!(g.initial >= g.low && g.initial <= g.high)) {
+        root.fail("tuning", g.name + ": the design value " + std::to_string(g.initial) + " lies outside [low, high]");
+      }
+    }
   }
   root.finish();
   return s;

@@ -431,7 +431,7 @@ verify::SampleEvaluator eha_evaluator(const EhaDesignSpec& spec, const runtime::
     const verify::Scenario scenario = sample_scenario(spec, *sc, parameters);
     const Run r = run_smc(spec, gains, *sc, scenario);
     if (!r.result.ok()) return sample_outcome(false, r.result.summary(), {}, {});
-    return sample_outcome(true, "", r.table, checks_for(spec, *sc, r.table, false));
+    return sample_outcome(true, "", r.table, checks_for(spec, *sc, r.table, false), r.result.series);
   };
 }
 

@@ -143,6 +143,20 @@ FrictionDriveDesignSpec read_friction_drive_design(const std::string& path) {
     for (const auto& sc : s.scenarios) names.push_back(sc.name);
     s.campaign = detail::read_campaign_section(
         root, [&s](const std::map<std::string, double>& o) { (void)friction_drive_parameters(s, o); }, names);
+    s.tuning = detail::read_tuning_section(root, friction_drive_tunable(), names);
+    if (s.tuning.present && s.law == runtime::FrictionDriveLaw::robust && (!s.kp || !s.ki)) {
+      root.fail("tuning", "the robust law's kp and ki must be given in [controller] with a [tuning] table "
+                          "(omitted, they are chosen by the stick-loop tuning instead)");
+    }
+    for (auto& g : s.tuning.gains) {
+      if ((g.name == "controller.kp" && !s.kp) || (g.name == "controller.ki" && !s.ki)) {
+        root.fail("tuning", g.name + " must be given in [controller] to be tuned (its design value is the start)");
+      }
+      g.initial = friction_drive_design_value(s, g.name);
+      if (!(g.initial >= g.low && g.initial <= g.high)) {
+        root.fail("tuning", g.name + ": the design value " + std::to_string(g.initial) + " lies outside [low, high]");
+      }
+    }
   }
   root.finish();
   return s;

@@ -370,7 +370,8 @@ verify::SampleEvaluator friction_drive_evaluator(const FrictionDriveDesignSpec& 
     return sample_outcome(true, "", table,
                           verify::check_requirements(sc->has_checks ? sc->checks : spec.requirements, table,
                                                      verify::MissingMetric::skip)
-                              .checks);
+                              .checks,
+                          r.series);
   };
 }
 

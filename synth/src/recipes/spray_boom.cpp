@@ -35,24 +35,49 @@ double inside(double value, double bound) {
   return bound > 0.0 ? 1.0 - value / bound : -1.0;
 }
 
-struct Bounds {
-  // on the surface, for the plant's delay class
+/// The observer-gain bounds that depend only on the delay class, the certificate settings
+/// and the measurement lag (not on the controller's gains): the LMI ladder on the sliding
+/// surface and the lag-augmented bound, the expensive part. Computed once per tuning run
+/// (tune_spray_boom) and reused while its inputs are unchanged (`matches`).
+struct DelayBounds {
   double surface = 0.0;
   std::string surface_method;
-  // with the measurement lag
   delay::LaggedObserverResult lag;
   double lag_valid = 0.0;
   std::string lag_method;
+  delay::ObserverGainLadder ladder;
+  // inputs
+  double h_min = 0.0, h_max = 0.0, mu = 0.0, tolerance = 0.0;
+  delay::DelayClass kind = delay::DelayClass::Constant;
+  std::string lmi_method;
+  delay::MeasurementLag lag_model;
+  bool matches(const SprayBoomDesignSpec& spec, const delay::MeasurementLag& m) const {
+    const auto same = [](const auto& x, const auto& y) {
+      return x.rows() == y.rows() && x.cols() == y.cols() && (x.array() == y.array()).all();
+    };
+    return h_min == spec.h_min && h_max == spec.h_max && mu == spec.delay_class.mu && tolerance == spec.tolerance &&
+           kind == spec.delay_class.kind && spec.delay_class.h_min == spec.h_min && lmi_method == spec.lmi_method &&
+           same(lag_model.A, m.A) && same(lag_model.B, m.B) && same(lag_model.C, m.C);
+  }
+};
+
+struct Bounds : DelayBounds {
   // predictor and linear loop
   double predictor = 0.0;
   delay::PredictorLoopResult loop;
-  delay::ObserverGainLadder ladder;
   double smallest = 0.0;
   std::string smallest_name;
 };
 
-Bounds compute_bounds(const SprayBoomDesignSpec& spec, const delay::MeasurementLag& lag, double h_hat, double km) {
-  Bounds b;
+DelayBounds compute_delay_bounds(const SprayBoomDesignSpec& spec, const delay::MeasurementLag& lag) {
+  DelayBounds b;
+  b.h_min = spec.h_min;
+  b.h_max = spec.h_max;
+  b.mu = spec.delay_class.mu;
+  b.tolerance = spec.tolerance;
+  b.kind = spec.delay_class.kind;
+  b.lmi_method = spec.lmi_method;
+  b.lag_model = lag;
   delay::BoundOptions bo;
   bo.relative_tolerance = spec.tolerance;
   std::vector<std::string> methods = {"thm1", "jensen", "wirtinger", "bessel-legendre:2", "jensen-rc", "wirtinger-rc"};
@@ -83,6 +108,14 @@ Bounds compute_bounds(const SprayBoomDesignSpec& spec, const delay::MeasurementL
     b.lag_valid = b.lag.e_lmi.value_or(0.0);
     b.lag_method = spec.lmi_method + " on the lag-augmented model";
   }
+  return b;
+}
+
+/// Every bound on E; the delay part from `reuse` when it was computed for the same inputs.
+Bounds compute_bounds(const SprayBoomDesignSpec& spec, const delay::MeasurementLag& lag, double h_hat, double km,
+                      const DelayBounds* reuse) {
+  Bounds b;
+  static_cast<DelayBounds&>(b) = reuse != nullptr && reuse->matches(spec, lag) ? *reuse : compute_delay_bounds(spec, lag);
   b.predictor = h_hat > 0.0 ? kPi / (2.0 * h_hat) : std::numeric_limits<double>::infinity();
   delay::PredictorLoopSpec ls;
   ls.h_min = spec.h_min;
@@ -238,7 +271,31 @@ emit::BoundLadder ladder_for_report(const Bounds& b, double E) {
   return L;
 }
 
-SprayBoomOutcome run(const SprayBoomDesignSpec& spec, const std::optional<emit::GainSet>& given, bool closed_loop) {
+/// The lag at the design's operating point (the mean set point over the scenarios).
+struct OperatingPoint {
+  double pressure = 0.0, angle = 0.0;  ///< [bar], [deg]
+  delay::MeasurementLag lag;
+};
+
+OperatingPoint operating_point(const SprayBoomDesignSpec& spec, const models::SprayBoomParameters& p) {
+  const auto map = models::SprayBoomOutputMap::from_parameters(p);
+  double p_sum = 0.0;
+  int p_count = 0;
+  for (const auto& sc : spec.scenarios) {
+    for (const auto& sp : sc.setpoints) {
+      p_sum += sp.second;
+      ++p_count;
+    }
+  }
+  OperatingPoint op;
+  op.pressure = p_sum / std::max(p_count, 1);
+  op.angle = map.angle_deg_from_pressure(op.pressure * kBar);
+  op.lag = detail::measurement_lag(p, op.angle);
+  return op;
+}
+
+SprayBoomOutcome run(const SprayBoomDesignSpec& spec, const std::optional<emit::GainSet>& given, bool closed_loop,
+                     const DelayBounds* reuse = nullptr) {
   SprayBoomOutcome out;
   const models::SprayBoomParameters p = detail::plant_parameters(spec);
   const auto design = models::SprayBoomDesignModel::from_parameters(p);
@@ -269,17 +326,10 @@ SprayBoomOutcome run(const SprayBoomDesignSpec& spec, const std::optional<emit::
   }
 
   // Operating point: the mean set point over the scenarios.
-  double p_sum = 0.0;
-  int p_count = 0;
-  for (const auto& sc : spec.scenarios) {
-    for (const auto& sp : sc.setpoints) {
-      p_sum += sp.second;
-      ++p_count;
-    }
-  }
-  const double p_op = p_sum / std::max(p_count, 1);
-  const double angle_op = map.angle_deg_from_pressure(p_op * kBar);
-  const delay::MeasurementLag lag = detail::measurement_lag(p, angle_op);
+  const OperatingPoint op = operating_point(spec, p);
+  const double p_op = op.pressure;
+  const double angle_op = op.angle;
+  const delay::MeasurementLag& lag = op.lag;
 
   runtime::DelaySmcGains g;
   if (given) {
@@ -296,7 +346,7 @@ SprayBoomOutcome run(const SprayBoomDesignSpec& spec, const std::optional<emit::
     g.h_hat = spec.h_hat.value_or(std::ceil((spec.h_max + lag.mean_delay()) / g.ts) * g.ts);
     g.x_hat_initial = map.angle_deg_from_pressure(spec.scenarios.front().setpoints.front().second * kBar);
   }
-  const Bounds b = compute_bounds(spec, lag, g.h_hat, plant_km);
+  const Bounds b = compute_bounds(spec, lag, g.h_hat, plant_km, reuse);
   if (!given) {
     g.e = spec.E.value_or(spec.gain_margin * b.smallest);
     if (!(g.e > 0.0) || !std::isfinite(g.e)) {
@@ -379,7 +429,59 @@ SprayBoomOutcome run(const SprayBoomDesignSpec& spec, const std::optional<emit::
 
 }  // namespace
 
-SprayBoomOutcome design_spray_boom(const SprayBoomDesignSpec& spec) { return run(spec, std::nullopt, true); }
+const std::vector<std::string>& spray_boom_tunable() {
+  static const std::vector<std::string> names = {"controller.gain_margin", "controller.a", "controller.m1",
+                                                 "controller.E"};
+  return names;
+}
+
+double spray_boom_design_value(const SprayBoomDesignSpec& spec, const std::string& name) {
+  if (name == "controller.gain_margin") return spec.gain_margin;
+  if (name == "controller.a") return spec.a;
+  if (name == "controller.m1") return spec.m1;
+  if (name == "controller.E") return spec.E.value_or(std::numeric_limits<double>::quiet_NaN());
+  throw std::invalid_argument("tuning: '" + name + "' is not a tunable spray_boom design value");
+}
+
+void set_spray_boom_design_value(SprayBoomDesignSpec& spec, const std::string& name, double value) {
+  const auto require = [&](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument("tuning: " + name + " = " + num(value) + ": expected " + what);
+  };
+  if (name == "controller.gain_margin") {
+    require(value > 0.0 && value < 1.0, "0 < value < 1");
+    spec.gain_margin = value;
+  } else if (name == "controller.a") {
+    require(value > 0.0 && std::isfinite(value), "a finite value > 0 [deg/s]");
+    spec.a = value;
+  } else if (name == "controller.m1") {
+    require(value > 0.0 && std::isfinite(value), "a finite value > 0 [V/deg]");
+    spec.m1 = value;
+  } else if (name == "controller.E") {
+    require(value > 0.0 && std::isfinite(value), "a finite value > 0 [1/s]");
+    spec.E = value;
+  } else {
+    throw std::invalid_argument("tuning: '" + name + "' is not a tunable spray_boom design value");
+  }
+}
+
+SprayBoomTuning tune_spray_boom(const SprayBoomDesignSpec& spec) {
+  SprayBoomDesignSpec base = spec;
+  base.campaign = CampaignSpec{};
+  base.tuning = TuningSpec{};
+  // The delay-class bounds do not depend on the tunable values: computed once.
+  const DelayBounds fixed = compute_delay_bounds(base, operating_point(base, detail::plant_parameters(base)).lag);
+  auto [result, tuned] = tune_design(
+      base, spec.tuning, spec.campaign.set, &set_spray_boom_design_value,
+      [&fixed](const SprayBoomDesignSpec& s) { return run(s, std::nullopt, false, &fixed); },
+      &spray_boom_sample_evaluator);
+  tuned.campaign = spec.campaign;
+  return {std::move(result), std::move(tuned)};
+}
+
+SprayBoomOutcome design_spray_boom(const SprayBoomDesignSpec& spec) {
+  return design_with_tuning(spec, spec.tuning, &tune_spray_boom,
+                            [](const SprayBoomDesignSpec& s) { return run(s, std::nullopt, true); });
+}
 
 SprayBoomOutcome choose_spray_boom_gains(const SprayBoomDesignSpec& spec) { return run(spec, std::nullopt, false); }
 

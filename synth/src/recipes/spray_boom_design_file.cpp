@@ -132,6 +132,26 @@ SprayBoomDesignSpec read_spray_boom_design(const std::string& path) {
     for (const auto& sc : s.scenarios) names.push_back(sc.name);
     s.campaign = detail::read_campaign_section(
         root, [&s](const std::map<std::string, double>& o) { (void)detail::plant_parameters(s, o); }, names);
+    s.tuning = detail::read_tuning_section(root, spray_boom_tunable(), names);
+    for (auto& g : s.tuning.gains) {
+      if (g.name == "controller.E" && !s.E) {
+        root.fail("tuning", "controller.E must be given in [controller] to be tuned (its design value is the start; "
+                            "otherwise tune controller.gain_margin)");
+      }
+      if (g.name == "controller.gain_margin" && s.E) {
+        root.fail("tuning", "controller.gain_margin has no effect with a fixed controller.E (tune controller.E instead)");
+      }
+      if (g.name == "controller.gain_margin" && !(g.low > 0.0 && g.high < 1.0)) {
+        root.fail("tuning", "controller.gain_margin: [low, high] must lie in (0, 1) (E = margin x the certified bound)");
+      }
+      if (g.name != "controller.gain_margin" && !(g.low > 0.0)) {
+        root.fail("tuning", g.name + ": low must be > 0");
+      }
+      g.initial = spray_boom_design_value(s, g.name);
+      if (!(g.initial >= g.low && g.initial <= g.high)) {
+        root.fail("tuning", g.name + ": the design value " + std::to_string(g.initial) + " lies outside [low, high]");
+      }
+    }
   }
   root.finish();
   return s;

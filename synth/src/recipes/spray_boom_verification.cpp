@@ -252,7 +252,7 @@ verify::SampleEvaluator spray_boom_evaluator(const SprayBoomDesignSpec& spec, co
     for (const auto& e : table.entries) {
       if (e.first.rfind("segment", 0) != 0) overall.add(e.first, e.second);
     }
-    return sample_outcome(true, "", overall, verify::check_requirements(spec.requirements, table).checks);
+    return sample_outcome(true, "", overall, verify::check_requirements(spec.requirements, table).checks, r.series);
   };
 }
 

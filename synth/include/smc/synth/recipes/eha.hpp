@@ -22,6 +22,9 @@
 //     the SPC baseline side by side, the box's vertices and random samples (Case III); the
 //     report plots position vs reference, error, command, S with ±φ, friction force.
 //  Gains are emitted only if every certificate holds and every requirement is met.
+//  With a [tuning] table (docs/tuning.md), the diagonal of Q, ε, β_margin (or a fixed β) and
+//  γ are first tuned against an objective of the scenario metrics, the certificates of steps
+//  2–4 and the requirements being hard constraints; steps 1–5 then run on the tuned values.
 #include <Eigen/Dense>
 
 #include <cstdint>
@@ -37,6 +40,7 @@
 #include "smc/synth/emit/gain_set.hpp"
 #include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
+#include "smc/synth/recipes/tuning.hpp"
 #include "smc/verify/closed_loop.hpp"
 #include "smc/verify/requirement.hpp"
 
@@ -100,6 +104,8 @@ struct EhaDesignSpec {
   std::optional<runtime::ScheduledProportionalGains> spc_case2;  ///< the ×100 variant (reported)
   // robustness campaign ([campaign], recipes/campaign.hpp)
   CampaignSpec campaign;
+  // gain tuning ([tuning], recipes/tuning.hpp): design values by name, see eha_tunable()
+  TuningSpec tuning;
 };
 
 /// Reads and validates a design file (recipe = "eha"). Throws std::invalid_argument
@@ -120,7 +126,24 @@ struct EhaSigmaEstimate {
 };
 EhaSigmaEstimate estimate_eha_sigma(const EhaDesignSpec& spec, double c1, double c2);
 
-/// Runs the recipe (steps 1–5 of the header).
+/// The design values [tuning] may free: "surface.Q11", "surface.Q22", "surface.Q33" (the
+/// diagonal of the LQ weight Q, > 0), "controller.epsilon" [m/s²], "controller.beta_margin"
+/// (in [1, 1.5]), "controller.gamma" (in (0, 1]) and "controller.beta" (only when β is fixed
+/// in [controller]; in [1, √3)).
+const std::vector<std::string>& eha_tunable();
+/// Reads / sets one of them (throws std::invalid_argument for another name or an
+/// inadmissible value).
+double eha_design_value(const EhaDesignSpec& spec, const std::string& name);
+void set_eha_design_value(EhaDesignSpec& spec, const std::string& name, double value);
+/// The [tuning] search (recipes/tuning.hpp) and the spec with the tuned values.
+struct EhaTuning {
+  tune::TuningResult result;
+  EhaDesignSpec tuned;
+};
+EhaTuning tune_eha(const EhaDesignSpec& spec);
+
+/// Runs the recipe (steps 1–5 of the header; with a [tuning] table, on the tuned values, and
+/// failing with "tuning: no feasible point (…)" when the search finds none).
 RecipeOutcome design_eha(const EhaDesignSpec& spec);
 /// Steps 1–4 only (what `synth simulate` runs without a gain file). Never emitted as such.
 RecipeOutcome choose_eha_gains(const EhaDesignSpec& spec);

@@ -15,8 +15,10 @@
 //     ż = σ0 κ ṽ with κ = 1 ∓ z/F_S on the two sides of ṽ = 0. The closed loop must be
 //     Hurwitz for every κ in [1 − τ̄/(r F_S), 1 + τ̄/(r F_S)] (a grid), and its sampled version
 //     (zero-order hold at Ts, the runtime's forward-Euler integral) Schur. Omitted kP/kI of
-//     the robust law are tuned: the pair on a log grid that maximises the smallest decay rate
-//     of the sampled loop over κ.
+//     the robust law are tuned (tune_friction_drive_stick): the worst-case over κ quadratic
+//     cost of the sampled loop after a step of the bound torque is minimised by Ipopt
+//     (tune/smooth_nlp.hpp) under smooth Lyapunov Schur-margin constraints, started from the
+//     best point of a coarse log grid (also the fallback, reported as such).
 //  4. Verification: every scenario on the evaluation plant (stiff LuGre contact, TR-BDF2),
 //     the Lyapunov functions of Thm 1/2 checked non-increasing where they apply, the laws of
 //     Thm 1 and Thm 2 side by side on the ideal case, and the regime study: each torque of
@@ -33,6 +35,8 @@
 #include "smc/synth/emit/gain_set.hpp"
 #include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
+#include "smc/synth/recipes/tuning.hpp"
+#include "smc/synth/tune/smooth_nlp.hpp"
 #include "smc/verify/closed_loop.hpp"
 #include "smc/verify/requirement.hpp"
 
@@ -82,6 +86,8 @@ struct FrictionDriveDesignSpec {
   double integrator_tolerance = 1e-6;  ///< relative tolerance of TR-BDF2
   // robustness campaign ([campaign], recipes/campaign.hpp)
   CampaignSpec campaign;
+  // gain tuning ([tuning], recipes/tuning.hpp): design values by name, see friction_drive_tunable()
+  TuningSpec tuning;
 };
 
 /// Reads and validates a design file (recipe = "friction_drive"). Throws
@@ -102,7 +108,45 @@ struct FrictionDriveStickAnalysis {
 FrictionDriveStickAnalysis analyse_friction_drive_stick(const FrictionDriveDesignSpec& spec,
                                                         const runtime::FrictionDriveGains& gains);
 
-/// Runs the recipe (steps 1–4 of the header).
+/// The quadratic cost of step 3's tuning for a gain set: the ZOH-sampled stick loop at contact
+/// gain κ, x(k+1) = A_κ x(k), from the deviation x0_κ a step of the bound torque τ̄ (1 N m if
+/// τ̄ = 0) causes, costs J_κ = Ts Σ_k (e_k² + (ρ/r)² e1_k²) = Ts x0ᵀ P x0 with
+/// A_κᵀ P A_κ − P + CᵀC = 0 (discrete Lyapunov equation; smooth in the gains where A_κ is
+/// Schur). Returns max over the κ grid of J_κ [(rad/s)² s], +inf where some A_κ is not Schur.
+double friction_drive_stick_cost(const FrictionDriveDesignSpec& spec, const runtime::FrictionDriveGains& gains);
+
+/// Step 3's tuning of the omitted robust gains (kP and/or kI) on log10 coordinates:
+///   minimise max_κ J_κ  s.t.  log10 tr P̄_κ ≤ 6 for every κ, tuning_min ≤ kP, kI ≤ tuning_max,
+/// where P̄_κ solves (A_κ/r̄)ᵀ P̄ (A_κ/r̄) − P̄ + I = 0: finite and ≻ 0 iff A_κ/r̄ is Schur, and then
+/// ‖A_κ^k‖₂ ≤ √(tr P̄) r̄^k (a transient bound). r̄ = exp(−λ/2 Ts) keeps at least half the worst
+/// sampled decay λ of the grid start. The max over κ is an epigraph variable (smooth).
+struct FrictionDriveStickTuning {
+  bool free_kp = false, free_ki = false;
+  double grid_kp = 0.0, grid_ki = 0.0;   ///< the coarse grid's best feasible point (the start)
+  double grid_cost = 0.0;                ///< its max_κ J_κ
+  int grid_evaluations = 0;
+  double margin_radius = 1.0;            ///< r̄
+  tune::SmoothResult ipopt;              ///< the Ipopt run (x = log10 of the free gains, then t)
+  bool used_ipopt = false;               ///< false: fell back to the grid point (`reason`)
+  std::string reason;
+  double kp = 0.0, ki = 0.0, cost = 0.0;  ///< the chosen gains and their max_κ J_κ
+};
+FrictionDriveStickTuning tune_friction_drive_stick(const FrictionDriveDesignSpec& spec);
+
+/// The design values [tuning] may free: "controller.k", "controller.kp", "controller.ki"
+/// (the robust law's kp/ki must be given in [controller]: they are the start).
+const std::vector<std::string>& friction_drive_tunable();
+/// Reads / sets one of them (throws std::invalid_argument for another name).
+double friction_drive_design_value(const FrictionDriveDesignSpec& spec, const std::string& name);
+void set_friction_drive_design_value(FrictionDriveDesignSpec& spec, const std::string& name, double value);
+/// The [tuning] search (recipes/tuning.hpp) and the spec with the tuned values.
+struct FrictionDriveTuning {
+  tune::TuningResult result;
+  FrictionDriveDesignSpec tuned;
+};
+FrictionDriveTuning tune_friction_drive(const FrictionDriveDesignSpec& spec);
+
+/// Runs the recipe (steps 1–4 of the header; with a [tuning] table, on the tuned values).
 RecipeOutcome design_friction_drive(const FrictionDriveDesignSpec& spec);
 /// Steps 1–3 only (what `synth simulate` runs without a gain file). Never emitted as such.
 RecipeOutcome choose_friction_drive_gains(const FrictionDriveDesignSpec& spec);

@@ -19,6 +19,9 @@
 //     (verify/spray_boom_plant.hpp) with requirement margins, the PID baseline, and the
 //     E-boundary of the evaluation model found by simulation.
 //  Gains are emitted only if every certificate holds and every requirement is met.
+//  With a [tuning] table (docs/tuning.md), gain_margin, a, m1 or a fixed E are first tuned
+//  against an objective of the scenario metrics, the certificates of steps 1–4 and the
+//  requirements being hard constraints; steps 1–5 then run on the tuned values.
 #include <map>
 #include <optional>
 #include <string>
@@ -30,6 +33,7 @@
 #include "smc/synth/emit/report.hpp"
 #include "smc/synth/recipes/campaign.hpp"
 #include "smc/synth/recipes/outcome.hpp"
+#include "smc/synth/recipes/tuning.hpp"
 #include "smc/verify/closed_loop.hpp"
 #include "smc/verify/requirement.hpp"
 
@@ -76,6 +80,8 @@ struct SprayBoomDesignSpec {
   std::optional<runtime::PidGains> pid;  ///< baseline for comparison (not emitted)
   // robustness campaign ([campaign], recipes/campaign.hpp)
   CampaignSpec campaign;
+  // gain tuning ([tuning], recipes/tuning.hpp): design values by name, see spray_boom_tunable()
+  TuningSpec tuning;
 };
 
 /// Reads and validates a design file. Throws std::invalid_argument ("file:line:col: key:
@@ -84,7 +90,23 @@ SprayBoomDesignSpec read_spray_boom_design(const std::string& path);
 
 using SprayBoomOutcome = RecipeOutcome;
 
-/// Runs the recipe (steps 1–5 of the header).
+/// The design values [tuning] may free: "controller.gain_margin" (E = margin × the smallest
+/// certified bound, margin in (0, 1): the observer-gain certificates hold by construction),
+/// "controller.a" [°/s], "controller.m1" [V/°] and "controller.E" [1/s] (only when E is fixed
+/// in [controller]; then checked against the bounds like any fixed E).
+const std::vector<std::string>& spray_boom_tunable();
+/// Reads / sets one of them (throws std::invalid_argument for another name).
+double spray_boom_design_value(const SprayBoomDesignSpec& spec, const std::string& name);
+void set_spray_boom_design_value(SprayBoomDesignSpec& spec, const std::string& name, double value);
+/// The [tuning] search (recipes/tuning.hpp) and the spec with the tuned values.
+struct SprayBoomTuning {
+  tune::TuningResult result;
+  SprayBoomDesignSpec tuned;
+};
+SprayBoomTuning tune_spray_boom(const SprayBoomDesignSpec& spec);
+
+/// Runs the recipe (steps 1–5 of the header; with a [tuning] table, on the tuned values, and
+/// failing with "tuning: no feasible point (…)" when the search finds none).
 SprayBoomOutcome design_spray_boom(const SprayBoomDesignSpec& spec);
 
 /// Steps 1–4 only (certificates and the gain set, no closed-loop verification): what
