@@ -35,6 +35,8 @@ REQUIRED_PACKAGES=(
   libdsdp-dev
   # derivative-free global/local optimisation: worst-case search, tuning
   libnlopt-dev
+  # smooth nonlinear programs (interior point): tuning where the problem is smooth
+  coinor-libipopt-dev
   # file formats, command line, formatting
   libcli11-dev
   libfmt-dev
@@ -46,6 +48,9 @@ REQUIRED_PACKAGES=(
   libgtest-dev
   libbenchmark-dev
   valgrind
+  # libFuzzer targets (fuzz/): clang with its sanitizer and libFuzzer runtimes
+  clang
+  libclang-rt-14-dev
 )
 
 PYTHON_GENERATOR_PACKAGES=(

@@ -4,8 +4,11 @@
 #   2. build/       Release, tests on            every CTest test (unit, CLI, packaging)
 #   3. build-asan/  RelWithDebInfo, ASan+UBSan   the runtime, models, verify, synth and CLI tests
 #   4. valgrind on the runtime tests (Release build), when valgrind is installed
+#   5. build-fuzz/  clang, ASan+UBSan+libFuzzer  the fuzz targets, SMCSYNTH_FUZZ_SECONDS (60) each;
+#                   only with SMCSYNTH_FUZZ=1 for now (CI time budget, docs/reliability.md)
 # Works from any directory. Environment: JOBS (parallelism, default nproc),
-# SMCSYNTH_SKIP_ASAN=1 to skip step 3, SMCSYNTH_SKIP_SETUP=1 to skip step 1.
+# SMCSYNTH_SKIP_ASAN=1 to skip step 3, SMCSYNTH_SKIP_SETUP=1 to skip step 1,
+# SMCSYNTH_FUZZ=1 to run step 5, SMCSYNTH_FUZZ_SECONDS per fuzz target (default 60).
 set -euo pipefail
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -46,8 +49,23 @@ fi
 
 if command -v valgrind >/dev/null 2>&1 && [[ -x build/tests/runtime_tests ]]; then
   step "valgrind on the runtime tests (build/tests/runtime_tests)"
-  valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
+  SMCSYNTH_ABUSE_STEPS=10000 valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
            --quiet build/tests/runtime_tests --gtest_brief=1
+fi
+
+if [[ "${SMCSYNTH_FUZZ:-0}" == "1" ]]; then
+  step "configure build-fuzz/ (clang, ASan+UBSan, libFuzzer; fuzz targets only)"
+  # -O1 with line tables: fast to build, fast enough to fuzz, symbolised reports.
+  cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DSMCSYNTH_BUILD_TESTS=OFF \
+        -DSMCSYNTH_BUILD_FUZZ=ON -DSMCSYNTH_SANITIZE="address;undefined" \
+        -DSMCSYNTH_FUZZ_SECONDS="${SMCSYNTH_FUZZ_SECONDS:-60}"
+
+  step "build build-fuzz/ (-j${jobs})"
+  cmake --build build-fuzz -j"${jobs}" --target design_file_fuzzer matrix_fuzzer gains_json_fuzzer
+
+  step "fuzz: each target from its seed corpus (ctest -L fuzz in build-fuzz/)"
+  ctest --test-dir build-fuzz --output-on-failure -j"${jobs}" -L fuzz
 fi
 
 step "all tests passed"

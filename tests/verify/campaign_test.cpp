@@ -384,8 +384,9 @@ TEST(CampaignRun, CountsStatisticsAndEnvelopeMatchADirectComputation) {
   const CampaignResult r = smc::verify::run_campaign(set, synthetic, o, test_grid());
 
   std::size_t passed = 0, sim_failures = 0, f_count = 0, inf_settling = 0;
-  double f_sum = 0.0, f_min = INFINITY, f_max = -INFINITY;
-  std::vector<double> env_min(test_grid().size(), INFINITY), env_max(test_grid().size(), -INFINITY),
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double f_sum = 0.0, f_min = inf, f_max = -inf;
+  std::vector<double> env_min(test_grid().size(), inf), env_max(test_grid().size(), -inf),
       env_sum(test_grid().size(), 0.0);
   std::size_t env_count = 0;
   for (std::uint64_t i = 0; i < o.samples; ++i) {

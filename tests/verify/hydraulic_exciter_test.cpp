@@ -91,6 +91,7 @@ Figures run(const runtime::IsmcBacksteppingGains& g, const RoadProfile& profile,
     }
   }
   f.rms_error = std::sqrt(sum / static_cast<double>(ts.size()));
+  f.rms_ee = n_ee > 0 ? std::sqrt(sum_ee / static_cast<double>(n_ee)) : 0.0;
   return f;
 }
 
