@@ -143,6 +143,14 @@ TEST(CampaignEnvelope, TheTrackingErrorIsInterpolatedOnTheGridOfTheRun) {
   const auto o = sample_outcome(true, "", {}, {}, ts);
   EXPECT_EQ(o.envelope_values, e);
   EXPECT_EQ(o.envelope_time_scale, 4.0);
+  // ISE = ∫₀⁴ (3t − t²/2)² dt = 51.2, ITAE = ∫₀⁴ t (3t − t²/2) dt = 32 (e > 0 on (0, 4]).
+  const auto [ise, itae] = tracking_error_integrals(ts);
+  EXPECT_NEAR(ise, 51.2, 0.02);
+  EXPECT_NEAR(itae, 32.0, 0.02);
+  ASSERT_EQ(o.metrics.size(), 2U);
+  EXPECT_EQ(o.metrics[0].first, "ise");
+  EXPECT_EQ(o.metrics[1].first, "itae");
+  EXPECT_EQ(o.metrics[1].second, itae);
   verify::TimeSeries empty;
   EXPECT_TRUE(tracking_error_envelope(empty).empty());
   ts.output.pop_back();  // inconsistent columns: no envelope

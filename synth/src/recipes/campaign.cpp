@@ -137,6 +137,20 @@ std::map<std::string, double> apply_sample_parameters(verify::Scenario& s, const
   return rest;
 }
 
+std::pair<double, double> tracking_error_integrals(const verify::TimeSeries& series) {
+  const std::size_t n = series.size();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (n < 2 || series.reference.size() != n || series.output.size() != n) return {nan, nan};
+  double ise = 0.0, itae = 0.0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const double h = series.time[k] - series.time[k - 1];
+    const double e0 = series.reference[k - 1] - series.output[k - 1], e1 = series.reference[k] - series.output[k];
+    ise += 0.5 * h * (e0 * e0 + e1 * e1);
+    itae += 0.5 * h * (series.time[k - 1] * std::abs(e0) + series.time[k] * std::abs(e1));
+  }
+  return {ise, itae};
+}
+
 std::vector<double> tracking_error_envelope(const verify::TimeSeries& series) {
   const std::size_t n = series.size();
   if (n == 0 || series.reference.size() != n || series.output.size() != n) return {};
@@ -198,6 +212,14 @@ verify::SampleOutcome sample_outcome(bool simulation_ok, const std::string& simu
   verify::SampleOutcome o = sample_outcome(simulation_ok, simulation_message, table, checks);
   o.envelope_values = tracking_error_envelope(series);
   if (!o.envelope_values.empty()) o.envelope_time_scale = series.time.back();
+  if (simulation_ok) {
+    const auto [ise, itae] = tracking_error_integrals(series);
+    const auto missing = [&](const char* name) {
+      return std::none_of(o.metrics.begin(), o.metrics.end(), [&](const auto& m) { return m.first == name; });
+    };
+    if (missing("ise")) o.metrics.emplace_back("ise", ise);
+    if (missing("itae")) o.metrics.emplace_back("itae", itae);
+  }
   return o;
 }
 

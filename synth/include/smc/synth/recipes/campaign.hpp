@@ -28,6 +28,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "smc/synth/emit/report.hpp"
@@ -97,11 +98,17 @@ verify::SampleOutcome sample_outcome(bool simulation_ok, const std::string& simu
 /// The same, plus the envelope signal: the tracking error reference − output of `series`
 /// linearly interpolated at u · t_end for u on envelope_grid() (t_end = the last sample's
 /// time, the time scale). A series without samples, with a non-finite or non-positive end
-/// time, or whose reference/output columns are not filled adds no envelope.
+/// time, or whose reference/output columns are not filled adds no envelope. Also adds the
+/// metrics "ise" and "itae" (tracking_error_integrals) unless the table has them, so that
+/// every recipe's tuning objective and campaign statistics can use them.
 verify::SampleOutcome sample_outcome(bool simulation_ok, const std::string& simulation_message,
                                      const verify::MetricTable& table,
                                      const std::vector<verify::RequirementCheck>& checks,
                                      const verify::TimeSeries& series);
+/// ISE = ∫ e² dt and ITAE = ∫ t |e| dt of the tracking error e = reference − output over the
+/// run (trapezoidal rule on the series' samples); NaN for fewer than two samples or
+/// inconsistent columns.
+std::pair<double, double> tracking_error_integrals(const verify::TimeSeries& series);
 /// The tracking-error envelope of a series on envelope_grid() (empty if it has none, see above).
 std::vector<double> tracking_error_envelope(const verify::TimeSeries& series);
 
