@@ -78,6 +78,8 @@ TEST(GainSet, TamperedValueCertificateOrTruncationIsRejected) {
   EXPECT_NE(load_error(replace_once(text, "\"holds\": true", "\"holds\": false")).find("content_sha256"),
             std::string::npos);
   EXPECT_NE(load_error(text.substr(0, text.size() / 2)).find("not valid JSON"), std::string::npos);
+  // A number beyond double range (found by fuzz/gains_json_fuzzer) is an input error too.
+  EXPECT_NE(load_error(replace_once(text, "\"e\": 1.5", "\"e\": 1.5e999999")).find("number overflow"), std::string::npos);
   EXPECT_NE(load_error(replace_once(text, "smcsynth.gains/1", "smcsynth.gains/9")).find("schema"), std::string::npos);
   EXPECT_NE(load_error(replace_once(text, "\"recipe\"", "\"recipee\"")).find("missing field 'recipe'"),
             std::string::npos);

@@ -185,7 +185,7 @@ GainSet load_gains_json(const std::string& text, const std::string& path) {
   ojson j;
   try {
     j = ojson::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax (parse_error), number overflow (out_of_range)
     std::string what = e.what();
     for (auto& c : what) {
       if (c == '\n') c = ' ';

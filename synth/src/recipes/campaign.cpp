@@ -413,7 +413,7 @@ std::map<std::string, double> load_parameters_json(const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(ss.str());
-  } catch (const nlohmann::json::parse_error&) {
+  } catch (const nlohmann::json::exception&) {  // syntax (parse_error), number overflow (out_of_range)
     throw std::invalid_argument(path + ": not valid JSON (expected {\"parameters\": {name: number}})");
   }
   if (!j.is_object() || !j.contains("parameters") || !j["parameters"].is_object()) {
