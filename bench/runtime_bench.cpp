@@ -680,77 +680,10 @@ void bm_electropneumatic(benchmark::State& state, rt::PneumaticLaw law) {
       [&] { return !c.fault(); });
 }
 
-void copy_polynomial(const double (&from)[6], double& c0, double& c1, double& c2, double& c3, double& c4,
-                     double& c5) {
-  c0 = from[0];
-  c1 = from[1];
-  c2 = from[2];
-  c3 = from[3];
-  c4 = from[4];
-  c5 = from[5];
-}
-
-smc_electropneumatic_gains to_c(const rt::ElectropneumaticSmcGains& g) {
-  smc_electropneumatic_gains c{};
-  c.law = g.law == rt::PneumaticLaw::adaptive_smc ? SMC_PNEUMATIC_LAW_ADAPTIVE_SMC : SMC_PNEUMATIC_LAW_CLASSIC_SMC;
-  c.mass = g.mass;
-  c.area_p = g.area_p;
-  c.area_n = g.area_n;
-  c.dead_volume_p = g.dead_volume_p;
-  c.dead_volume_n = g.dead_volume_n;
-  c.stroke = g.stroke;
-  c.polytropic_index = g.polytropic_index;
-  c.gas_constant = g.gas_constant;
-  c.temperature = g.temperature;
-  c.viscous_friction = g.viscous_friction;
-  c.atmospheric_pressure = g.atmospheric_pressure;
-  c.pressure_center = g.pressure_center;
-  c.pressure_half_range = g.pressure_half_range;
-  c.psi_min = g.psi_min;
-  copy_polynomial(g.flow_p.phi, c.flow_p_phi_0, c.flow_p_phi_1, c.flow_p_phi_2, c.flow_p_phi_3, c.flow_p_phi_4,
-                  c.flow_p_phi_5);
-  copy_polynomial(g.flow_p.psi_fill, c.flow_p_psi_fill_0, c.flow_p_psi_fill_1, c.flow_p_psi_fill_2,
-                  c.flow_p_psi_fill_3, c.flow_p_psi_fill_4, c.flow_p_psi_fill_5);
-  copy_polynomial(g.flow_p.psi_exhaust, c.flow_p_psi_exhaust_0, c.flow_p_psi_exhaust_1, c.flow_p_psi_exhaust_2,
-                  c.flow_p_psi_exhaust_3, c.flow_p_psi_exhaust_4, c.flow_p_psi_exhaust_5);
-  copy_polynomial(g.flow_n.phi, c.flow_n_phi_0, c.flow_n_phi_1, c.flow_n_phi_2, c.flow_n_phi_3, c.flow_n_phi_4,
-                  c.flow_n_phi_5);
-  copy_polynomial(g.flow_n.psi_fill, c.flow_n_psi_fill_0, c.flow_n_psi_fill_1, c.flow_n_psi_fill_2,
-                  c.flow_n_psi_fill_3, c.flow_n_psi_fill_4, c.flow_n_psi_fill_5);
-  copy_polynomial(g.flow_n.psi_exhaust, c.flow_n_psi_exhaust_0, c.flow_n_psi_exhaust_1, c.flow_n_psi_exhaust_2,
-                  c.flow_n_psi_exhaust_3, c.flow_n_psi_exhaust_4, c.flow_n_psi_exhaust_5);
-  c.c1 = g.c1;
-  c.c2 = g.c2;
-  c.eta1 = g.eta1;
-  c.eta2 = g.eta2;
-  c.layer1 = g.layer1;
-  c.layer2 = g.layer2;
-  c.kp1 = g.kp1;
-  c.kd1 = g.kd1;
-  c.kp2 = g.kp2;
-  c.kd2 = g.kd2;
-  c.gamma_kp1 = g.gamma_kp1;
-  c.gamma_kd1 = g.gamma_kd1;
-  c.gamma_kp2 = g.gamma_kp2;
-  c.gamma_kd2 = g.gamma_kd2;
-  c.theta_bound1 = g.theta_bound1;
-  c.theta_bound2 = g.theta_bound2;
-  c.gamma_c1 = g.gamma_c1;
-  c.gamma_c2 = g.gamma_c2;
-  c.c1_min = g.c1_min;
-  c.c1_max = g.c1_max;
-  c.c2_min = g.c2_min;
-  c.c2_max = g.c2_max;
-  c.sdot_filter = g.sdot_filter;
-  c.ts = g.ts;
-  c.u_max = g.u_max;
-  return c;
-}
-
 void bm_c_electropneumatic(benchmark::State& state, rt::PneumaticLaw law) {
   const rt::ElectropneumaticSmcGains g = smc_test::electropneumatic_gains(law);
   const PneumaticInputs in = pneumatic_inputs(g);
-  const smc_electropneumatic_gains cg = to_c(g);
+  const smc_electropneumatic_gains cg = smc_test::electropneumatic_c_gains(g);
   // The C API takes x = {y, v, p_P, p_N} and r = {y_d, ẏ_d, ÿ_d, y_d''', p_Pd, ṗ_Pd} as arrays.
   std::vector<double> x(4 * kSamples), r(6 * kSamples);
   for (std::size_t k = 0; k < kSamples; ++k) {
