@@ -4,6 +4,8 @@
 // a design refused by the worst-case search's counterexample.
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -19,16 +21,8 @@ namespace {
 
 const std::string kEha = std::string(SMCSYNTH_TEST_DATA_DIR) + "/../../examples/eha_case3.toml";
 
-std::string text_of(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-std::string write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
+using smc_test::text_of;
+using smc_test::write;
 
 TEST(CampaignSection, TheExampleDeclaresItsBoxAndTheErrorsNameTheKey) {
   const EhaDesignSpec spec = read_eha_design(kEha);

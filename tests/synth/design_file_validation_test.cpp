@@ -6,6 +6,8 @@
 // the nearest valid key suggested), an unstable surface pole.
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <fstream>
 #include <functional>
 #include <stdexcept>
@@ -23,10 +25,7 @@ namespace {
 
 const std::string kExamples = std::string(SMCSYNTH_TEST_DATA_DIR) + "/../../examples/";
 
-std::string text_of(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using smc_test::text_of;
 
 struct Mutation {
   std::string from, to;

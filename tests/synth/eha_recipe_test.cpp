@@ -3,6 +3,8 @@
 // scaling, the paper's full box needing β > √3, and gain tuning within the certificates.
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -84,16 +86,8 @@ namespace tune = smc::synth::tune;
 
 const std::string kExamples = std::string(SMCSYNTH_TEST_DATA_DIR) + "/../../examples/";
 
-std::string text_of(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-std::string write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
+using smc_test::text_of;
+using smc_test::write;
 
 const std::string kHead =
     "\n[tuning]\nscenario = \"case-I-step-P1\"\nobjective = { settling_time = 1.0, rms_error = 1000.0 }\n"

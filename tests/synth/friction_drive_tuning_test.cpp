@@ -5,6 +5,8 @@
 // the key).
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -17,16 +19,8 @@ namespace {
 
 const std::string kExamples = std::string(SMCSYNTH_TEST_DATA_DIR) + "/../../examples/";
 
-std::string text_of(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-std::string write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
+using smc_test::text_of;
+using smc_test::write;
 
 FrictionDriveDesignSpec free_robust_spec() {
   FrictionDriveDesignSpec s;

@@ -5,6 +5,8 @@
 // leaves no feasible point, and a bad [tuning] table is refused naming the problem.
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -18,16 +20,8 @@ namespace {
 
 const std::string kExamples = std::string(SMCSYNTH_TEST_DATA_DIR) + "/../../examples/";
 
-std::string text_of(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-std::string write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
+using smc_test::text_of;
+using smc_test::write;
 
 /// The example with its first scenario shortened to one 2 -> 3 bar step (run time) and a
 /// [tuning] table of the observer-gain margin and the reaching gains.

@@ -4,6 +4,8 @@
 // [tuning] table's errors, determinism.
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -18,16 +20,8 @@ namespace {
 
 const std::string kExamples = std::string(SMCSYNTH_TEST_DATA_DIR) + "/../../examples/";
 
-std::string text_of(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-std::string write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
+using smc_test::text_of;
+using smc_test::write;
 
 TEST(Tuner, ConstraintsAreHardAndTheOptimumLiesOnTheirBoundary) {
   // min (x − 0.7)² + (y − 0.2)²  s.t. x + y ≥ 1.2 (infeasible below): optimum (0.85, 0.35).
