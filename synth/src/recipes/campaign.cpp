@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "../format_number.hpp"
 
@@ -332,21 +333,25 @@ std::string campaign_json(const CampaignRun& run) {
                        {"max", finite_or_null(m.max)}});
   }
   if (c.envelope.count > 0) {
-    auto& e = j["envelope"];
+    // Built as values, then moved in: references into an ordered_json object are invalidated
+    // when a later key is inserted (its storage is a vector).
+    nlohmann::ordered_json e = nlohmann::ordered_json::object();
     e["signal"] = "reference - output";
     e["samples"] = c.envelope.count;
     const bool timed = std::isfinite(c.envelope.time_scale);
     e["time_unit"] = timed ? "s" : "fraction of the run";
-    auto& t = e["time"] = nlohmann::ordered_json::array();
-    auto& lo = e["min"] = nlohmann::ordered_json::array();
-    auto& mean = e["mean"] = nlohmann::ordered_json::array();
-    auto& hi = e["max"] = nlohmann::ordered_json::array();
+    nlohmann::ordered_json t = nlohmann::ordered_json::array(), lo = t, mean = t, hi = t;
     for (std::size_t g = 0; g < c.envelope.grid.size(); ++g) {
       t.push_back(timed ? c.envelope.grid[g] * c.envelope.time_scale : c.envelope.grid[g]);
       lo.push_back(finite_or_null(c.envelope.min[g]));
       mean.push_back(finite_or_null(c.envelope.mean[g]));
       hi.push_back(finite_or_null(c.envelope.max[g]));
     }
+    e["time"] = std::move(t);
+    e["min"] = std::move(lo);
+    e["mean"] = std::move(mean);
+    e["max"] = std::move(hi);
+    j["envelope"] = std::move(e);
   }
   auto& worst = j["worst"] = nlohmann::ordered_json::array();
   for (const auto& w : c.worst) {
