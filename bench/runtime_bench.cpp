@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "electropneumatic_fixture.hpp"
+#include "runtime_gain_fixtures.hpp"
 #include "smc/runtime/delay_smc.hpp"
 #include "smc/runtime/differentiators.hpp"
 #include "smc/runtime/discrete_smc.hpp"
@@ -319,30 +320,10 @@ EhaInputs eha_inputs() {
   return in;
 }
 
-rt::DiscreteSmcGains eha_gains() {
-  rt::DiscreteSmcGains g;
-  g.c1 = 4500.0;
-  g.c2 = 315.0;
-  g.ts = 1e-3;
-  g.g = 5.2;
-  g.f_x3 = -20.0;
-  g.f_x2 = -7.8e4;
-  g.f_x2x3 = -0.1;
-  g.f_x2x2 = -1.6;
-  g.f_0 = -3.5;
-  g.beta = 1.25;
-  g.sigma = 0.05;
-  g.epsilon = 0.01;
-  g.gamma = 1.0;
-  g.u_max = 300.0;
-  g.phi_initial = 1.0;
-  return g;
-}
-
 void bm_discrete_smc(benchmark::State& state) {
   const EhaInputs in = eha_inputs();
   rt::DiscreteSmc c;
-  if (c.setup(eha_gains()) != rt::DiscreteSmcStatus::ok) {
+  if (c.setup(smc_test::eha_discrete_smc_gains()) != rt::DiscreteSmcStatus::ok) {
     state.SkipWithError("DiscreteSmc::setup rejected the gains");
     return;
   }
@@ -353,7 +334,7 @@ void bm_discrete_smc(benchmark::State& state) {
 
 void bm_c_discrete_smc(benchmark::State& state) {
   const EhaInputs in = eha_inputs();
-  const rt::DiscreteSmcGains g = eha_gains();
+  const rt::DiscreteSmcGains g = smc_test::eha_discrete_smc_gains();
   const smc_discrete_smc_gains cg{g.c1,   g.c2,    g.ts,      g.g,     g.f_x3,  g.f_x2, g.f_x2x3,     g.f_x2x2,
                                   g.f_0, g.beta, g.sigma, g.epsilon, g.gamma, g.u_max, g.phi_initial};
   smc_discrete_smc c{};
@@ -452,37 +433,6 @@ void bm_c_friction_drive(benchmark::State& state, rt::FrictionDriveLaw law) {
 
 // ---------------------------------------------------------------------- seed 003
 
-rt::IsmcBacksteppingGains exciter_gains(rt::ExciterDifferentiator differentiator) {
-  rt::IsmcBacksteppingGains g;
-  g.surface = rt::ExciterSurface::integral;
-  g.differentiator = differentiator;
-  g.flow_law = rt::ExciterFlowLaw::paper_linear;
-  g.mass = 290.0;
-  g.damping = 1000.0;
-  g.gravity = 9.81;
-  g.area_1 = g.area_2 = 0.001311;
-  g.volume_1 = g.volume_2 = 3.3e-4;
-  g.bulk_modulus = 1.4e9;
-  g.flow_gain = 1e-9;
-  g.supply_pressure = 10342502.0;
-  g.tank_pressure = 0.0;
-  g.n1 = 400.0;
-  g.n2 = 40.0;
-  g.lambda = 20.0;
-  g.rho = 500.0;
-  g.phi = 0.01;
-  g.k_e = 200.0;
-  g.k0 = 1e4;
-  g.phi0 = 300.0;
-  g.alpha = 3e4;
-  g.gamma = 0.05;
-  g.tau_d = 2e-3;
-  g.levant_l = 2e5;
-  g.ts = 1e-4;
-  g.u_max = 1.0;
-  return g;
-}
-
 /// Hydraulic exciter at 10 kHz: a 10 mm, 2-period sine road reference; the table follows
 /// 1 ms late with noise, the chamber pressures deliver about the force the ISMC asks for
 /// (m (g + (c/m) ż + ẍr)) around the mid pressure, with a 50 N ripple and 20 N noise.
@@ -513,7 +463,7 @@ ExciterInputs exciter_inputs(const rt::IsmcBacksteppingGains& g) {
 }
 
 void bm_ismc_backstepping(benchmark::State& state, rt::ExciterDifferentiator differentiator) {
-  const rt::IsmcBacksteppingGains g = exciter_gains(differentiator);
+  const rt::IsmcBacksteppingGains g = smc_test::exciter_ismc_gains(rt::ExciterSurface::integral, differentiator);
   const ExciterInputs in = exciter_inputs(g);
   rt::IsmcBackstepping c;
   if (c.setup(g) != rt::IsmcBacksteppingStatus::ok) {
@@ -526,7 +476,7 @@ void bm_ismc_backstepping(benchmark::State& state, rt::ExciterDifferentiator dif
 }
 
 void bm_c_ismc_backstepping(benchmark::State& state, rt::ExciterDifferentiator differentiator) {
-  const rt::IsmcBacksteppingGains g = exciter_gains(differentiator);
+  const rt::IsmcBacksteppingGains g = smc_test::exciter_ismc_gains(rt::ExciterSurface::integral, differentiator);
   const ExciterInputs in = exciter_inputs(g);
   const smc_ismc_backstepping_gains cg{static_cast<int>(g.surface),
                                        static_cast<int>(g.differentiator),

@@ -9,6 +9,7 @@
 #include <limits>
 #include <random>
 
+#include "runtime_gain_fixtures.hpp"
 #include "smc/runtime/discrete_smc.hpp"
 #include "smc/runtime/scheduled_proportional.hpp"
 #include "smc/runtime/smc_runtime.h"
@@ -26,36 +27,15 @@ using Vec = DiscreteSmc::Vector3;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// EHA-like gains at Ts = 1 ms (C = [4500, 315, 1], g = Ts b̂3 with b̂3 ≈ 5.2e3).
-DiscreteSmcGains eha_like() {
-  DiscreteSmcGains g;
-  g.c1 = 4500.0;
-  g.c2 = 315.0;
-  g.ts = 1e-3;
-  g.g = 5.2;
-  g.f_x3 = -20.0;
-  g.f_x2 = -7.8e4;
-  g.f_x2x3 = -0.1;
-  g.f_x2x2 = -1.6;
-  g.f_0 = -3.5;
-  g.beta = 1.25;
-  g.sigma = 0.05;
-  g.epsilon = 0.01;
-  g.gamma = 1.0;
-  g.u_max = 1e12;  // unsaturated: the layer guarantees assume it
-  g.phi_initial = 1.0;
-  return g;
-}
-
 double worst_bound(const DiscreteSmcGains& g, double p) {
   const double b2 = g.beta * g.beta;
   return std::abs(g.g) * (b2 - 1.0) * std::abs(p) + (1.0 + b2) * g.sigma + 2.0 * b2 * g.epsilon;
 }
 
 TEST(DiscreteSmc, ValidationNamesTheFirstBadField) {
-  EXPECT_EQ(smc::runtime::validate(eha_like()), DiscreteSmcStatus::ok);
+  EXPECT_EQ(smc::runtime::validate(smc_test::eha_discrete_smc_gains(1e12)), DiscreteSmcStatus::ok);
   auto bad = [](auto mutate) {
-    DiscreteSmcGains g = eha_like();
+    DiscreteSmcGains g = smc_test::eha_discrete_smc_gains(1e12);
     mutate(g);
     return smc::runtime::validate(g);
   };
@@ -82,7 +62,7 @@ TEST(DiscreteSmc, ValidationNamesTheFirstBadField) {
 TEST(DiscreteSmc, NominalPlantReachesTheSurfaceInOneStep) {
   // Δb = 1, d = 0, S(0) far outside the layer: S(1) = g(p̂ − u) is bounded by W(0) and the
   // layer then holds it; with β = 1 and Σ = 0, |S(k+1)| = (K/φ)|S(k)| ≤ |S(k)|/1.1.
-  DiscreteSmcGains g = eha_like();
+  DiscreteSmcGains g = smc_test::eha_discrete_smc_gains(1e12);
   g.beta = 1.0;
   g.sigma = 0.0;
   DiscreteSmc c;
@@ -125,7 +105,7 @@ TEST(DiscreteSmc, OneStepBoundAndLayerInvarianceUnderEveryAdmissibleUncertainty)
   int inside_checks = 0;
   for (int trial = 0; trial < 200; ++trial) {
     Harness h;
-    h.gains = eha_like();
+    h.gains = smc_test::eha_discrete_smc_gains(1e12);
     h.gains.beta = 1.0 + 0.72 * unit(gen);
     h.gains.sigma = std::pow(10.0, -3.0 + 3.0 * unit(gen));
     h.gains.epsilon = std::pow(10.0, -3.0 + 2.0 * unit(gen));
@@ -160,7 +140,7 @@ TEST(DiscreteSmc, ThePapersShrunkLayerCanBeLeft) {
   // layer edge and d = Σ against it, S(k+1) = −K − Σ leaves the layer; with γ = 1 it cannot.
   for (double gamma : {0.5, 1.0}) {
     Harness h;
-    h.gains = eha_like();
+    h.gains = smc_test::eha_discrete_smc_gains(1e12);
     h.gains.beta = 1.0;
     h.gains.sigma = 1.0;
     h.gains.epsilon = 0.01;
@@ -182,7 +162,7 @@ TEST(DiscreteSmc, ThePapersShrunkLayerCanBeLeft) {
 }
 
 TEST(DiscreteSmc, AbuseNeverGivesANonFiniteOrOutOfRangeCommand) {
-  DiscreteSmcGains g = eha_like();
+  DiscreteSmcGains g = smc_test::eha_discrete_smc_gains(1e12);
   g.u_max = 300.0;
   DiscreteSmc c;
   ASSERT_EQ(c.setup(g), DiscreteSmcStatus::ok);
@@ -245,7 +225,7 @@ TEST(ScheduledProportional, PapersGainScheduleAndSaturation) {
 namespace {
 
 TEST(DiscreteSmcCApi, MatchesTheCppControllerAndIsNullSafe) {
-  const DiscreteSmcGains g = eha_like();
+  const DiscreteSmcGains g = smc_test::eha_discrete_smc_gains(1e12);
   const smc_discrete_smc_gains cg = {g.c1,  g.c2,     g.ts,     g.g,       g.f_x3,  g.f_x2,  g.f_x2x3,     g.f_x2x2,
                                      g.f_0, g.beta,   g.sigma,  g.epsilon, g.gamma, g.u_max, g.phi_initial};
   smc_discrete_smc handle{};

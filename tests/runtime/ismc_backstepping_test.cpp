@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "runtime_gain_fixtures.hpp"
 #include "smc/runtime/differentiators.hpp"
 #include "smc/runtime/ismc_backstepping.hpp"
 #include "smc/runtime/smc_runtime.h"
@@ -19,41 +20,13 @@ using namespace smc::runtime;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-IsmcBacksteppingGains gains() {
-  IsmcBacksteppingGains g;
-  g.mass = 290.0;
-  g.damping = 1000.0;
-  g.gravity = 9.81;
-  g.area_1 = g.area_2 = 0.001311;
-  g.volume_1 = g.volume_2 = 3.3e-4;
-  g.bulk_modulus = 1.4e9;
-  g.flow_gain = 1e-9;
-  g.supply_pressure = 10342502.0;
-  g.tank_pressure = 0.0;
-  g.n1 = 400.0;
-  g.n2 = 40.0;
-  g.lambda = 20.0;
-  g.rho = 500.0;
-  g.phi = 0.01;
-  g.k_e = 200.0;
-  g.k0 = 1e4;
-  g.phi0 = 300.0;
-  g.alpha = 3e4;
-  g.gamma = 0.05;
-  g.tau_d = 2e-3;
-  g.levant_l = 2e5;
-  g.ts = 1e-4;
-  g.u_max = 1.0;
-  return g;
-}
-
 TEST(IsmcBackstepping, ValidationNamesTheFirstBadGroup) {
   const auto with = [](auto change) {
-    IsmcBacksteppingGains g = gains();
+    IsmcBacksteppingGains g = smc_test::exciter_ismc_gains();
     change(g);
     return validate(g);
   };
-  EXPECT_EQ(validate(gains()), IsmcBacksteppingStatus::ok);
+  EXPECT_EQ(validate(smc_test::exciter_ismc_gains()), IsmcBacksteppingStatus::ok);
   EXPECT_EQ(with([](auto& g) { g.surface = static_cast<ExciterSurface>(5); }), IsmcBacksteppingStatus::invalid_mode);
   EXPECT_EQ(with([](auto& g) { g.mass = 0.0; }), IsmcBacksteppingStatus::invalid_model);
   EXPECT_EQ(with([](auto& g) { g.supply_pressure = -1.0; }), IsmcBacksteppingStatus::invalid_model);
@@ -79,7 +52,7 @@ TEST(IsmcBackstepping, ValidationNamesTheFirstBadGroup) {
 }
 
 TEST(IsmcBackstepping, IntegralSurfaceStartsAtZeroAndTheLawFollowsItsTerms) {
-  const IsmcBacksteppingGains g = gains();
+  const IsmcBacksteppingGains g = smc_test::exciter_ismc_gains();
   IsmcBackstepping c;
   ASSERT_EQ(c.setup(g), IsmcBacksteppingStatus::ok);
   const ExciterMeasurement x{0.012, 0.03, 5.9e6, 3.4e6};
@@ -114,7 +87,7 @@ TEST(IsmcBackstepping, IntegralSurfaceStartsAtZeroAndTheLawFollowsItsTerms) {
 
 TEST(IsmcBackstepping, CommandSaturates) {
   IsmcBackstepping c;
-  ASSERT_EQ(c.setup(gains()), IsmcBacksteppingStatus::ok);
+  ASSERT_EQ(c.setup(smc_test::exciter_ismc_gains()), IsmcBacksteppingStatus::ok);
   const double uh = c.step({0.0, 10.0, 5.2e6, 5.1e6}, {0.0, 10.0, 0.0});  // a3 ż alone needs |uh| ≫ 1
   EXPECT_EQ(std::abs(uh), 1.0);
   EXPECT_TRUE(c.saturated());
@@ -146,7 +119,7 @@ TEST(Differentiators, TrackTheDerivativeOfASineWithinTheirBounds) {
 
 TEST(IsmcBackstepping, AbuseNeverGivesANonFiniteOrOutOfRangeCommand) {
   for (int variant = 0; variant < 4; ++variant) {
-    IsmcBacksteppingGains g = gains();
+    IsmcBacksteppingGains g = smc_test::exciter_ismc_gains();
     g.differentiator = variant & 1 ? ExciterDifferentiator::levant : ExciterDifferentiator::atan_smd;
     g.surface = variant & 2 ? ExciterSurface::conventional : ExciterSurface::integral;
     IsmcBackstepping c;
@@ -182,7 +155,7 @@ TEST(IsmcBackstepping, AbuseNeverGivesANonFiniteOrOutOfRangeCommand) {
 }
 
 TEST(IsmcBacksteppingCApi, MatchesTheCppControllerAndIsNullSafe) {
-  const IsmcBacksteppingGains g = gains();
+  const IsmcBacksteppingGains g = smc_test::exciter_ismc_gains();
   IsmcBackstepping cpp;
   ASSERT_EQ(cpp.setup(g), IsmcBacksteppingStatus::ok);
   smc_ismc_backstepping c{};

@@ -28,6 +28,7 @@
 
 #include "allocation_guard.hpp"
 #include "electropneumatic_fixture.hpp"
+#include "runtime_gain_fixtures.hpp"
 #include "smc/runtime/delay_smc.hpp"
 #include "smc/runtime/differentiators.hpp"
 #include "smc/runtime/discrete_smc.hpp"
@@ -397,26 +398,6 @@ rt::ScheduledProportionalGains spc_gains() {
   return g;
 }
 
-rt::DiscreteSmcGains discrete_gains() {
-  rt::DiscreteSmcGains g;
-  g.c1 = 4500.0;
-  g.c2 = 315.0;
-  g.ts = 1e-3;
-  g.g = 5.2;
-  g.f_x3 = -20.0;
-  g.f_x2 = -7.8e4;
-  g.f_x2x3 = -0.1;
-  g.f_x2x2 = -1.6;
-  g.f_0 = -3.5;
-  g.beta = 1.25;
-  g.sigma = 0.05;
-  g.epsilon = 0.01;
-  g.gamma = 1.0;
-  g.u_max = 300.0;
-  g.phi_initial = 1.0;
-  return g;
-}
-
 rt::FrictionDriveGains friction_gains(rt::FrictionDriveLaw law) {
   rt::FrictionDriveGains g;
   g.law = law;
@@ -427,38 +408,6 @@ rt::FrictionDriveGains friction_gains(rt::FrictionDriveLaw law) {
   g.slave_radius = 0.5;
   g.ts = 1e-3;
   g.u_max = 20.0;
-  return g;
-}
-
-rt::IsmcBacksteppingGains ismc_gains(rt::ExciterSurface surface, rt::ExciterDifferentiator differentiator,
-                                     rt::ExciterFlowLaw flow) {
-  rt::IsmcBacksteppingGains g;
-  g.surface = surface;
-  g.differentiator = differentiator;
-  g.flow_law = flow;
-  g.mass = 290.0;
-  g.damping = 1000.0;
-  g.gravity = 9.81;
-  g.area_1 = g.area_2 = 0.001311;
-  g.volume_1 = g.volume_2 = 3.3e-4;
-  g.bulk_modulus = 1.4e9;
-  g.flow_gain = flow == rt::ExciterFlowLaw::paper_linear ? 1e-9 : 2.3e-6;
-  g.supply_pressure = 10342502.0;
-  g.tank_pressure = 0.0;
-  g.n1 = 400.0;
-  g.n2 = 40.0;
-  g.lambda = 20.0;
-  g.rho = 500.0;
-  g.phi = 0.01;
-  g.k_e = 200.0;
-  g.k0 = 1e4;
-  g.phi0 = 300.0;
-  g.alpha = 3e4;
-  g.gamma = 0.05;
-  g.tau_d = 2e-3;
-  g.levant_l = 2e5;
-  g.ts = 1e-4;
-  g.u_max = 1.0;
   return g;
 }
 
@@ -580,9 +529,9 @@ Subject<rt::ScheduledProportional, 2, 1> spc_subject() {
 Subject<rt::DiscreteSmc, 9, 1> discrete_subject() {
   Subject<rt::DiscreteSmc, 9, 1> s;
   s.channels = kEhaChannels;
-  s.lo = -discrete_gains().u_max;
-  s.hi = discrete_gains().u_max;
-  s.setup = [](rt::DiscreteSmc& c) { (void)c.setup(discrete_gains()); };
+  s.lo = -smc_test::eha_discrete_smc_gains().u_max;
+  s.hi = smc_test::eha_discrete_smc_gains().u_max;
+  s.setup = [](rt::DiscreteSmc& c) { (void)c.setup(smc_test::eha_discrete_smc_gains()); };
   s.step = [](rt::DiscreteSmc& c, const Inputs<9>& in, bool) {
     return std::array<double, 1>{c.step({in[0], in[1], in[2]}, {in[3], in[4], in[5]}, {in[6], in[7], in[8]})};
   };
@@ -618,7 +567,7 @@ Subject<rt::IsmcBackstepping, 7, 1> ismc_subject() {
   s.channels = kExciterChannels;
   s.lo = -1.0;
   s.hi = 1.0;
-  s.setup = [](rt::IsmcBackstepping& c) { (void)c.setup(ismc_gains(Surface, Differentiator, Flow)); };
+  s.setup = [](rt::IsmcBackstepping& c) { (void)c.setup(smc_test::exciter_ismc_gains(Surface, Differentiator, Flow)); };
   s.step = [](rt::IsmcBackstepping& c, const Inputs<7>& in, bool) {
     return std::array<double, 1>{c.step({in[0], in[1], in[2], in[3]}, {in[4], in[5], in[6]})};
   };
@@ -741,11 +690,11 @@ Subject<smc_pid, 2, 1> c_pid_subject() {
 Subject<smc_discrete_smc, 9, 1> c_discrete_subject() {
   Subject<smc_discrete_smc, 9, 1> s;
   s.channels = kEhaChannels;
-  s.lo = -discrete_gains().u_max;
-  s.hi = discrete_gains().u_max;
+  s.lo = -smc_test::eha_discrete_smc_gains().u_max;
+  s.hi = smc_test::eha_discrete_smc_gains().u_max;
   s.pointer_inputs = true;
   s.setup = [](smc_discrete_smc& c) {
-    const rt::DiscreteSmcGains g = discrete_gains();
+    const rt::DiscreteSmcGains g = smc_test::eha_discrete_smc_gains();
     const smc_discrete_smc_gains cg{g.c1,   g.c2,    g.ts,      g.g,     g.f_x3,  g.f_x2,       g.f_x2x3, g.f_x2x2,
                                     g.f_0,  g.beta,  g.sigma,   g.epsilon, g.gamma, g.u_max, g.phi_initial};
     (void)smc_discrete_smc_setup(&c, &cg);
@@ -790,7 +739,7 @@ Subject<smc_ismc_backstepping, 7, 1> c_ismc_subject() {
   s.hi = 1.0;
   s.pointer_inputs = true;
   s.setup = [](smc_ismc_backstepping& c) {
-    const rt::IsmcBacksteppingGains g = ismc_gains(Surface, Differentiator, Flow);
+    const rt::IsmcBacksteppingGains g = smc_test::exciter_ismc_gains(Surface, Differentiator, Flow);
     const smc_ismc_backstepping_gains cg{static_cast<int>(g.surface), static_cast<int>(g.differentiator),
                                          static_cast<int>(g.flow_law), g.mass, g.damping, g.gravity, g.area_1,
                                          g.area_2, g.volume_1, g.volume_2, g.bulk_modulus, g.flow_gain,
