@@ -48,6 +48,9 @@ REQUIRED_PACKAGES=(
   libgtest-dev
   libbenchmark-dev
   valgrind
+  # campaigns shared among processes: mpirun -n K synth campaign (SMCSYNTH_WITH_MPI)
+  libopenmpi-dev
+  openmpi-bin
   # libFuzzer targets (fuzz/): clang with its sanitizer and libFuzzer runtimes
   clang
   libclang-rt-14-dev

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Full test run, as CI does it (.ci/run execs this script):
 #   1. install dependencies                      scripts/setup.sh
-#   2. build/       Release, tests on            every CTest test (unit, CLI, packaging)
+#   2. build/       Release, tests on, MPI on    every CTest test (unit, CLI incl. mpirun -n 2, packaging)
 #   3. build-asan/  RelWithDebInfo, ASan+UBSan   the runtime, models, verify, synth and CLI tests
 #   4. valgrind on the runtime tests (Release build), when valgrind is installed
 #   5. build-fuzz/  clang, ASan+UBSan+libFuzzer  the fuzz targets, SMCSYNTH_FUZZ_SECONDS (60) each;
@@ -22,8 +22,8 @@ if [[ "${SMCSYNTH_SKIP_SETUP:-0}" != "1" ]]; then
   bash scripts/setup.sh
 fi
 
-step "configure build/ (Release, SMCSYNTH_BUILD_TESTS=ON)"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSMCSYNTH_BUILD_TESTS=ON
+step "configure build/ (Release, SMCSYNTH_BUILD_TESTS=ON, SMCSYNTH_WITH_MPI=ON)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSMCSYNTH_BUILD_TESTS=ON -DSMCSYNTH_WITH_MPI=ON
 
 step "build build/ (-j${jobs})"
 cmake --build build -j"${jobs}"

@@ -46,6 +46,11 @@ if(NOT SMCSYNTH_RUNTIME_ONLY)
                                SMCSYNTH_TEST_CXX_COMPILER="${CMAKE_CXX_COMPILER}"
                                SMCSYNTH_TEST_RUNTIME_INCLUDE="${PROJECT_SOURCE_DIR}/runtime/include"
                                SMCSYNTH_TEST_RUNTIME_LIB="$<TARGET_FILE:smcsynth_runtime>")
+    if(SMCSYNTH_WITH_MPI)
+      # cli_mpi_campaign_test.cpp launches `synth campaign` on two MPI ranks.
+      find_package(MPI REQUIRED COMPONENTS CXX)
+      target_compile_definitions(cli_tests PRIVATE SMCSYNTH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    endif()
   endif()
   add_subdirectory(packaging)
 endif()

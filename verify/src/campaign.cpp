@@ -1,6 +1,7 @@
 #include "smc/verify/campaign.hpp"
 
 #include "smc/verify/clopper_pearson.hpp"
+#include "smc/verify/sample_exchange.hpp"
 #include "smc/verify/streaming_statistics.hpp"
 
 #include <algorithm>
@@ -277,7 +278,9 @@ std::string CampaignResult::summary() const {
     os << " at sample " << worst.front().index;
   }
   os.precision(3);
-  os << "; " << seconds << " s on " << threads_used << (threads_used == 1 ? " thread" : " threads");
+  os << "; " << seconds << " s on ";
+  if (processes > 1) os << processes << " processes x ";
+  os << threads_used << (threads_used == 1 ? " thread" : " threads");
   return os.str();
 }
 
@@ -291,16 +294,27 @@ CampaignResult run_campaign(const UncertaintySet& set, const SampleEvaluator& ev
       throw std::invalid_argument("run_campaign: envelope_grid[" + std::to_string(i) + "] must be finite");
     }
   }
+  SampleExchange* const exchange = options.exchange;
+  const unsigned ranks = exchange != nullptr ? exchange->size() : 1U;
+  const unsigned me = exchange != nullptr ? exchange->rank() : 0U;
+  if (ranks == 0 || me >= ranks) {
+    throw std::invalid_argument("CampaignOptions.exchange: rank " + std::to_string(me) + " of " +
+                                std::to_string(ranks) + " processes");
+  }
   const auto start = std::chrono::steady_clock::now();
 
   unsigned threads = options.threads != 0 ? options.threads : std::thread::hardware_concurrency();
   threads = std::max(1U, threads);
   const std::size_t batch = std::min(options.batch, options.samples);
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, batch));
+  // One round: `batch` samples per process, consecutive indices dealt out by index mod ranks.
+  const std::size_t round = batch * ranks;
 
   CampaignResult result;
   result.confidence = options.confidence;
   result.threads_used = threads;
+  result.processes = ranks;
+  result.reduced = me == 0;
 
   const std::size_t grid_size = envelope_grid.size();
   Envelope& envelope = result.envelope;
@@ -315,13 +329,53 @@ CampaignResult run_campaign(const UncertaintySet& set, const SampleEvaluator& ev
   std::vector<MetricAccumulator> metrics;
   std::map<std::string, std::size_t> metric_position;
   WorstKeeper worst(options.keep_worst);
-  Progress progress(options.progress, options.samples);
+  Progress progress(options.progress && me == 0, options.samples);
+
+  // Folds one sample into the statistics; samples must arrive in index order.
+  const auto reduce = [&](const Slot& slot) {
+    const SampleOutcome& o = slot.outcome;
+    ++result.samples;
+    if (!o.ok) ++result.simulation_failures;
+    if (o.ok && o.pass) {
+      ++result.passed;
+    } else {
+      ++result.failed;
+    }
+    for (const auto& [name, value] : o.metrics) {
+      auto it = metric_position.find(name);
+      if (it == metric_position.end()) {
+        it = metric_position.emplace(name, metrics.size()).first;
+        metrics.emplace_back(name);
+      }
+      metrics[it->second].add(value);
+    }
+    if (grid_size > 0 && !o.envelope_values.empty()) {
+      if (o.envelope_values.size() != grid_size) {
+        throw std::invalid_argument("SampleOutcome.envelope_values: sample " + std::to_string(slot.index) + " has " +
+                                    std::to_string(o.envelope_values.size()) + " values, the envelope grid " +
+                                    std::to_string(grid_size));
+      }
+      for (std::size_t g = 0; g < grid_size; ++g) {
+        const double v = o.envelope_values[g];
+        envelope.min[g] = envelope.count == 0 ? v : std::min(envelope.min[g], v);
+        envelope.max[g] = envelope.count == 0 ? v : std::max(envelope.max[g], v);
+        envelope_sum[g] += v;
+      }
+      if (envelope.count == 0) {
+        envelope.time_scale = o.envelope_time_scale;
+      } else if (!(envelope.time_scale == o.envelope_time_scale)) {
+        envelope.time_scale = std::numeric_limits<double>::quiet_NaN();
+      }
+      ++envelope.count;
+    }
+    worst.offer(slot);
+  };
 
   std::vector<Slot> slots(batch);
-  std::uint64_t batch_begin = 0;
+  std::uint64_t round_begin = 0;
   BatchPool pool(threads, [&](std::size_t s) {
     Slot& slot = slots[s];
-    slot.index = batch_begin + s;
+    slot.index = round_begin + me + static_cast<std::uint64_t>(s) * ranks;
     slot.error = nullptr;
     try {
       slot.parameters = sample(set, options.seed, slot.index);
@@ -330,57 +384,87 @@ CampaignResult run_campaign(const UncertaintySet& set, const SampleEvaluator& ev
       slot.error = std::current_exception();
     }
   });
+  std::vector<Slot> merged;  // rank 0 of a shared campaign: the round's slots in index order
 
   for (std::size_t done = 0; done < options.samples;) {
-    const std::size_t count = std::min(batch, options.samples - done);
-    batch_begin = static_cast<std::uint64_t>(done);
-    pool.run(count);
-    for (std::size_t s = 0; s < count; ++s) {
-      if (slots[s].error) std::rethrow_exception(slots[s].error);
-    }
-    for (std::size_t s = 0; s < count; ++s) {
-      const Slot& slot = slots[s];
-      const SampleOutcome& o = slot.outcome;
-      ++result.samples;
-      if (!o.ok) ++result.simulation_failures;
-      if (o.ok && o.pass) {
-        ++result.passed;
-      } else {
-        ++result.failed;
+    const std::size_t count = std::min(round, options.samples - done);
+    round_begin = static_cast<std::uint64_t>(done);
+    // This process's share of indices round_begin + me, + me + ranks, … below round_begin + count.
+    const std::size_t local = count > me ? (count - me + ranks - 1) / ranks : 0;
+    pool.run(local);
+    if (exchange == nullptr) {
+      for (std::size_t s = 0; s < local; ++s) {
+        if (slots[s].error) std::rethrow_exception(slots[s].error);
       }
-      for (const auto& [name, value] : o.metrics) {
-        auto it = metric_position.find(name);
-        if (it == metric_position.end()) {
-          it = metric_position.emplace(name, metrics.size()).first;
-          metrics.emplace_back(name);
+      for (std::size_t s = 0; s < local; ++s) reduce(slots[s]);
+    } else {
+      std::vector<ShardOutcome> mine(local);
+      for (std::size_t s = 0; s < local; ++s) {
+        mine[s].index = slots[s].index;
+        if (slots[s].error) {
+          mine[s].error = ShardOutcome::Error::other;
+          try {
+            std::rethrow_exception(slots[s].error);
+          } catch (const std::invalid_argument& e) {
+            mine[s].error = ShardOutcome::Error::invalid_argument;
+            mine[s].error_message = e.what();
+          } catch (const std::exception& e) {
+            mine[s].error_message = e.what();
+          } catch (...) {
+            mine[s].error_message = "unknown exception";
+          }
+        } else {
+          mine[s].outcome = std::move(slots[s].outcome);
         }
-        metrics[it->second].add(value);
       }
-      if (grid_size > 0 && !o.envelope_values.empty()) {
-        if (o.envelope_values.size() != grid_size) {
-          throw std::invalid_argument("SampleOutcome.envelope_values: sample " + std::to_string(slot.index) +
-                                      " has " + std::to_string(o.envelope_values.size()) +
-                                      " values, the envelope grid " + std::to_string(grid_size));
+      std::vector<ShardOutcome> all = exchange->gather(mine);
+      std::exception_ptr failure;
+      if (me == 0) {
+        try {
+          merged.assign(count, Slot{});
+          std::vector<char> seen(count, 0);
+          if (all.size() != count) {
+            throw std::runtime_error("campaign: rank 0 received " + std::to_string(all.size()) + " outcomes of a round of " +
+                                     std::to_string(count) + " samples");
+          }
+          for (ShardOutcome& o : all) {
+            if (o.index < round_begin || o.index >= round_begin + count || seen[o.index - round_begin] != 0) {
+              throw std::runtime_error("campaign: rank 0 received sample " + std::to_string(o.index) +
+                                       " twice or outside the round");
+            }
+            const std::size_t at = static_cast<std::size_t>(o.index - round_begin);
+            seen[at] = 1;
+            Slot& slot = merged[at];
+            slot.index = o.index;
+            if (o.error == ShardOutcome::Error::invalid_argument) {
+              slot.error = std::make_exception_ptr(std::invalid_argument(o.error_message));
+            } else if (o.error != ShardOutcome::Error::none) {
+              slot.error = std::make_exception_ptr(std::runtime_error(o.error_message));
+            } else {
+              slot.outcome = std::move(o.outcome);
+            }
+          }
+          for (const Slot& slot : merged) {
+            if (slot.error) std::rethrow_exception(slot.error);
+          }
+          for (Slot& slot : merged) {
+            slot.parameters = sample(set, options.seed, slot.index);
+            reduce(slot);
+          }
+        } catch (...) {
+          failure = std::current_exception();
         }
-        for (std::size_t g = 0; g < grid_size; ++g) {
-          const double v = o.envelope_values[g];
-          envelope.min[g] = envelope.count == 0 ? v : std::min(envelope.min[g], v);
-          envelope.max[g] = envelope.count == 0 ? v : std::max(envelope.max[g], v);
-          envelope_sum[g] += v;
-        }
-        if (envelope.count == 0) {
-          envelope.time_scale = o.envelope_time_scale;
-        } else if (!(envelope.time_scale == o.envelope_time_scale)) {
-          envelope.time_scale = std::numeric_limits<double>::quiet_NaN();
-        }
-        ++envelope.count;
       }
-      worst.offer(slot);
+      const bool stop = exchange->broadcast_stop(failure != nullptr);
+      if (failure) std::rethrow_exception(failure);
+      if (stop) throw std::runtime_error("campaign: stopped by rank 0 (its error message says why)");
     }
     done += count;
     progress.update(done);
   }
   progress.finish();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (me != 0) return result;
 
   if (envelope.count > 0) {
     for (std::size_t g = 0; g < grid_size; ++g) {

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "campaign_processes.hpp"
 #include "cli_common.hpp"
 #include "smc/synth/emit/atomic_file.hpp"
 #include "smc/synth/emit/gain_set.hpp"
@@ -164,12 +165,17 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignArgs& args) {
   cmd->add_flag("--worst-case", args.worst_case, "also run the worst-case search from the worst samples");
   cmd->add_flag("--quiet", args.quiet, "no progress display on stderr");
   cmd->footer("Writes DIR/campaign.json, DIR/campaign.md and DIR/worst.json (the worst parameter vector; replay it\n"
-              "with synth simulate FILE --params DIR/worst.json). Results depend only on the seed, not on --threads.\n\n" +
+              "with synth simulate FILE --params DIR/worst.json). Results depend only on the seed, not on --threads.\n"
+              "Under mpirun -n K (a synth built with SMCSYNTH_WITH_MPI) the K processes share the samples and rank 0\n"
+              "writes the merged result, identical to a one-process run; the worst-case search runs on rank 0.\n\n" +
               exit_code_help());
   return cmd;
 }
 
 int run_campaign(const CampaignArgs& args) {
+  // Under mpirun/srun: join the job first, so every rank reads the same design and gains.
+  const CampaignProcesses processes = join_campaign_processes();
+  const bool root = processes.rank() == 0;
   const std::string recipe = recipes::design_file_recipe(args.file);
   const RecipeDriver driver = make_driver(recipe, args.file);
   recipes::CampaignSpec spec = driver.campaign;
@@ -193,16 +199,25 @@ int run_campaign(const CampaignArgs& args) {
   }
   if (!args.scenario.empty()) spec.scenario = args.scenario;
   const verify::SampleEvaluator evaluator = driver.evaluator(gains, spec.scenario);
-  std::error_code ec;
-  fs::create_directories(args.out_dir, ec);
-  if (ec || !fs::is_directory(args.out_dir)) {
-    throw std::invalid_argument("--out: cannot create directory '" + args.out_dir + "'" + (ec ? ": " + ec.message() : ""));
+  // Only rank 0 writes; the others learn whether it could create the directory.
+  std::string out_error;
+  if (root) {
+    std::error_code ec;
+    fs::create_directories(args.out_dir, ec);
+    if (ec || !fs::is_directory(args.out_dir)) {
+      out_error = "--out: cannot create directory '" + args.out_dir + "'" + (ec ? ": " + ec.message() : "");
+    }
   }
+  const bool stop = processes.exchange ? processes.exchange->broadcast_stop(!out_error.empty()) : !out_error.empty();
+  if (!out_error.empty()) throw std::invalid_argument(out_error);
+  if (stop) throw std::invalid_argument("--out: rank 0 cannot create directory '" + args.out_dir + "'");
   const std::size_t samples = args.samples > 0 ? static_cast<std::size_t>(args.samples) : (spec.samples > 0 ? spec.samples : 100);
   const unsigned threads = args.threads >= 0 ? static_cast<unsigned>(args.threads) : spec.threads;
   const std::uint64_t seed = args.seed >= 0 ? static_cast<std::uint64_t>(args.seed) : spec.seed;
-  const recipes::CampaignRun run =
-      recipes::run_campaign_study(spec, evaluator, samples, threads, seed, args.worst_case || spec.worst_case, !args.quiet);
+  const recipes::CampaignRun run = recipes::run_campaign_study(spec, evaluator, samples, threads, seed,
+                                                               args.worst_case || spec.worst_case, !args.quiet && root,
+                                                               processes.exchange.get());
+  if (!root) return kExitCertified;  // this rank's share is in rank 0's result
   emit::Report report;
   report.title = "Campaign: " + args.file;
   std::vector<std::string> failures;

@@ -225,7 +225,8 @@ verify::SampleOutcome sample_outcome(bool simulation_ok, const std::string& simu
 }
 
 CampaignRun run_campaign_study(const CampaignSpec& spec, const verify::SampleEvaluator& evaluator, std::size_t samples,
-                               unsigned threads, std::uint64_t seed, bool worst_case, bool progress) {
+                               unsigned threads, std::uint64_t seed, bool worst_case, bool progress,
+                               verify::SampleExchange* exchange) {
   CampaignRun run;
   run.scenario = spec.scenario;
   verify::CampaignOptions o;
@@ -234,7 +235,9 @@ CampaignRun run_campaign_study(const CampaignSpec& spec, const verify::SampleEva
   o.seed = seed;
   o.keep_worst = spec.keep_worst;
   o.progress = progress;
+  o.exchange = exchange;
   run.campaign = verify::run_campaign(spec.set, evaluator, o, envelope_grid());
+  if (!run.campaign.reduced) return run;  // another rank's share: rank 0 has the statistics
   if (spec.max_failure_probability && run.campaign.failure_upper_bound > *spec.max_failure_probability) {
     run.failures.push_back("campaign: failure probability <= " + num(run.campaign.failure_upper_bound) +
                            " (95 % Clopper-Pearson, " + std::to_string(run.campaign.failed) + " of " +
@@ -324,6 +327,7 @@ std::string campaign_json(const CampaignRun& run) {
   j["failure_lower_bound"] = c.failure_lower_bound;
   j["confidence"] = c.confidence;
   j["threads"] = c.threads_used;
+  j["processes"] = c.processes;
   j["seconds"] = c.seconds;
   auto& metrics = j["metrics"] = nlohmann::ordered_json::array();
   for (const auto& m : c.metrics) {

@@ -13,6 +13,10 @@
 // evaluator is a deterministic function of (index, parameters).
 //
 // Memory: O(batch + metrics + keep_worst + envelope grid), independent of `samples`.
+//
+// Several processes (CampaignOptions::exchange, sample_exchange.hpp) share the samples by
+// index and rank 0 reduces them in the same order: the result does not depend on the number
+// of processes either.
 #include "smc/verify/uncertainty.hpp"
 
 #include <cstddef>
@@ -26,6 +30,8 @@
 
 namespace smc::verify {
 
+class SampleExchange;  // sample_exchange.hpp: campaigns shared among processes
+
 struct CampaignOptions {
   std::size_t samples = 100;   ///< number of samples, indices 0 … samples − 1 (≥ 1)
   unsigned threads = 0;        ///< worker threads incl. the caller; 0 = std::thread::hardware_concurrency()
@@ -35,6 +41,10 @@ struct CampaignOptions {
                                ///< larger = less synchronisation, more memory (one outcome each)
   bool progress = false;       ///< samples done, rate and ETA on stderr (only if it is a terminal)
   double confidence = 0.95;    ///< level of the Clopper–Pearson failure bound, in (0, 1)
+  /// Optional: share the samples with other processes (sample_exchange.hpp; not owned). Each
+  /// process evaluates its share with `threads` threads, `batch` samples per round; rank 0
+  /// reduces and returns the campaign's statistics, identical to a one-process run.
+  SampleExchange* exchange = nullptr;
   /// Throws std::invalid_argument "CampaignOptions.<field>: …" (samples = 0, batch = 0,
   /// threads > 1024, confidence outside (0, 1)).
   void validate() const;
@@ -121,7 +131,11 @@ struct CampaignResult {
   std::vector<WorstSample> worst;         ///< ascending ranking key (see WorstSample)
   Envelope envelope;                      ///< empty unless an envelope grid was given
   double seconds = 0.0;                   ///< wall-clock time (not deterministic)
-  unsigned threads_used = 0;              ///< min(threads, batch, samples)
+  unsigned threads_used = 0;              ///< min(threads, batch, samples), per process
+  unsigned processes = 1;                 ///< CampaignOptions::exchange's size(), else 1
+  /// False on the ranks other than 0 of a shared campaign: they evaluated their share and hold
+  /// no statistics (samples = 0); rank 0's result is the campaign's.
+  bool reduced = true;
   /// e.g. "1000 samples: 987 passed, 13 failed (2 simulation failures); failure probability
   /// <= 2.21 % (95 % Clopper-Pearson); worst margin -0.12 at sample 41; 3.2 s on 4 threads"
   std::string summary() const;
@@ -132,7 +146,9 @@ struct CampaignResult {
 /// Runs options.samples evaluations of `evaluator` at sample(set, options.seed, i) and reduces
 /// them (see the header comment). Throws std::invalid_argument for invalid options or set, an
 /// empty evaluator, a non-finite envelope grid, or an outcome whose envelope_values length
-/// differs from the grid's; rethrows an evaluator's exception (the lowest index's).
+/// differs from the grid's; rethrows an evaluator's exception (the lowest index's; in a shared
+/// campaign rank 0 rethrows it as std::invalid_argument or std::runtime_error with its
+/// message, the other ranks throw std::runtime_error "campaign: stopped by rank 0 …").
 CampaignResult run_campaign(const UncertaintySet& set, const SampleEvaluator& evaluator,
                             const CampaignOptions& options, const std::vector<double>& envelope_grid = {});
 

@@ -66,10 +66,12 @@ struct CampaignRun {
   std::vector<std::string> failures;  ///< reasons to refuse the gains (bound exceeded, counterexample)
 };
 
-/// Runs `samples` samples (and the worst-case search if `worst_case`) of `evaluator`.
+/// Runs `samples` samples (and the worst-case search if `worst_case`) of `evaluator`. With an
+/// `exchange` (several processes, verify/sample_exchange.hpp) the samples are shared and only
+/// rank 0's run holds the statistics (campaign.reduced) and runs the worst-case search.
 CampaignRun run_campaign_study(const CampaignSpec& spec, const verify::SampleEvaluator& evaluator,
                                std::size_t samples, unsigned threads, std::uint64_t seed, bool worst_case,
-                               bool progress);
+                               bool progress, verify::SampleExchange* exchange = nullptr);
 
 /// Tables (statistics, worst samples, worst case) and notes in the report; failures appended.
 void add_campaign_to_report(emit::Report& report, const CampaignRun& run, std::vector<std::string>& failures);
