@@ -1,7 +1,7 @@
 # libFuzzer targets (clang only; opt-in SMCSYNTH_BUILD_FUZZ): the design-file parser, the
-# matrix-literal parser and the gains.json loader. Our libraries are instrumented for
-# coverage (-fsanitize=fuzzer-no-link, cmake/SmcsynthWarnings.cmake); each target links
-# libFuzzer's main. Each target is a CTest test (label "fuzz") that fuzzes for
+# matrix-literal parser and the gains.json loader. smcsynth_synth, where they live, is
+# instrumented for coverage (-fsanitize=fuzzer-no-link, synth/CMakeLists.txt); each target
+# links libFuzzer's main. Each target is a CTest test (label "fuzz") that fuzzes for
 # SMCSYNTH_FUZZ_SECONDS from its seed corpus (fuzz/README.md); scripts/fuzz.sh runs longer.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SMCSYNTH_BUILD_FUZZ needs clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++")
@@ -25,5 +25,6 @@ foreach(_t design_file matrix gains_json)
   add_test(NAME fuzz.${_t}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:${_t}_fuzzer> ${_t}
                    ${CMAKE_CURRENT_BINARY_DIR}/work/${_t} ${SMCSYNTH_FUZZ_SECONDS})
-  set_tests_properties(fuzz.${_t} PROPERTIES LABELS fuzz TIMEOUT 900)
+  # COST: scheduled first, so the fuzzers overlap the long unit tests instead of trailing them.
+  set_tests_properties(fuzz.${_t} PROPERTIES LABELS fuzz TIMEOUT 900 COST 10000)
 endforeach()

@@ -4,7 +4,8 @@
 # Default 1800 s per target, targets design_file matrix gains_json. Builds build-fuzz/ with
 # clang, ASan+UBSan and libFuzzer (SMCSYNTH_BUILD_FUZZ=ON), then runs each target from its seed
 # corpus; findings (crash-*, leak-*, timeout-*, oom-*) are left in build-fuzz/fuzz/long/<target>/.
-# The test suite (scripts/test.sh) runs the same targets for SMCSYNTH_FUZZ_SECONDS (60) each.
+# The test suite (scripts/test.sh) runs the same targets, built in build-asan/, for
+# SMCSYNTH_FUZZ_SECONDS (60) each.
 set -euo pipefail
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo_root"
@@ -13,7 +14,7 @@ shift || true
 targets=("$@")
 [[ ${#targets[@]} -gt 0 ]] || targets=(design_file matrix gains_json)
 jobs="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
-cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
       -DSMCSYNTH_BUILD_FUZZ=ON -DSMCSYNTH_SANITIZE="address;undefined"
 cmake --build build-fuzz -j"$jobs" --target design_file_fuzzer matrix_fuzzer gains_json_fuzzer
 status=0

@@ -21,6 +21,13 @@ target_link_libraries(smcsynth_synth PUBLIC smcsynth::verify smcsynth::models sm
                       PRIVATE CSDP::CSDP SLICOT::SLICOT LAPACK::LAPACK tomlplusplus::tomlplusplus NLopt::nlopt PkgConfig::IPOPT
                               $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 smcsynth_strict(smcsynth_synth)
+if(SMCSYNTH_BUILD_FUZZ)
+  # libFuzzer's coverage feedback where the fuzzed parsers live (the recipes' design-file
+  # readers, matrix_parse, the gains.json loader, toml++ inlined): this library only, so the
+  # simulation layers below stay uninstrumented and the sanitized unit tests of the same
+  # build run at plain ASan speed (fuzz/CMakeLists.txt).
+  target_compile_options(smcsynth_synth PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 
 file(GLOB SMC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(synth ${SMC_CLI_SOURCES})

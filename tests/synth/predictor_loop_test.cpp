@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,8 @@
 #include "smc/verify/delay_spectrum.hpp"
 
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 using smc::synth::delay::predictor_loop_bound;
 using smc::synth::delay::predictor_loop_crossing;
@@ -146,7 +149,7 @@ TEST(PredictorLoop, ValidationNamesTheField) {
   EXPECT_EQ(msg(spec(0.0, 0.0, 0.2)).rfind("h_max:", 0), 0u);
   EXPECT_EQ(msg(spec(0.0, 0.2, -1.0)).rfind("h_hat:", 0), 0u);
   EXPECT_EQ(msg(spec(0.0, 0.2, 0.2, 0.0)).rfind("km:", 0), 0u);
-  EXPECT_EQ(msg(spec(0.0, 0.2, 0.2, 2.0, NAN)).rfind("m1:", 0), 0u);
+  EXPECT_EQ(msg(spec(0.0, 0.2, 0.2, 2.0, kNaN)).rfind("m1:", 0), 0u);
 }
 
 }  // namespace

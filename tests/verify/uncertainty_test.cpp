@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,9 @@
 #include "smc/verify/uncertainty.hpp"
 
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using smc::verify::UncertainParameter;
 using smc::verify::UncertaintySet;
@@ -49,16 +53,16 @@ TEST(UncertaintyParameter, FactoriesValidateAndMessagesNameTheField) {
   const std::string reversed = msg(UncertainParameter::uniform("mass", 3.0, 1.0));
   EXPECT_TRUE(contains(reversed, "UncertainParameter.high:")) << reversed;
   EXPECT_TRUE(contains(reversed, "'mass'")) << reversed;
-  EXPECT_TRUE(contains(msg(UncertainParameter::uniform("m", -INFINITY, 1.0)), "UncertainParameter.low:"));
-  EXPECT_TRUE(contains(msg(UncertainParameter::uniform("m", 0.0, NAN)), "UncertainParameter.high:"));
-  EXPECT_TRUE(contains(msg(UncertainParameter::normal("n", NAN, 1.0)), "UncertainParameter.mean:"));
+  EXPECT_TRUE(contains(msg(UncertainParameter::uniform("m", -kInf, 1.0)), "UncertainParameter.low:"));
+  EXPECT_TRUE(contains(msg(UncertainParameter::uniform("m", 0.0, kNaN)), "UncertainParameter.high:"));
+  EXPECT_TRUE(contains(msg(UncertainParameter::normal("n", kNaN, 1.0)), "UncertainParameter.mean:"));
   EXPECT_TRUE(contains(msg(UncertainParameter::normal("n", 0.0, 0.0)), "UncertainParameter.std_dev:"));
   EXPECT_TRUE(contains(msg(UncertainParameter::normal("n", 0.0, -1.0)), "UncertainParameter.std_dev:"));
   EXPECT_TRUE(contains(msg(UncertainParameter::normal("n", 0.0, 1.0, 1.0, 1.0)), "UncertainParameter.high:"));
   // [5σ, 6σ] holds ~3e-7 of the probability: rejection sampling would only clamp.
   const std::string far = msg(UncertainParameter::normal("n", 0.0, 1.0, 5.0, 6.0));
   EXPECT_TRUE(contains(far, "UncertainParameter.low:")) << far;
-  EXPECT_TRUE(contains(msg(UncertainParameter::fixed("f", INFINITY)), "UncertainParameter.value:"));
+  EXPECT_TRUE(contains(msg(UncertainParameter::fixed("f", kInf)), "UncertainParameter.value:"));
 }
 
 TEST(UncertaintySet, ValidateReportsDuplicatesAndBadVertices) {
@@ -79,7 +83,7 @@ TEST(UncertaintySet, ValidateReportsDuplicatesAndBadVertices) {
   EXPECT_TRUE(contains(error_of([&] { v.validate(); }), "UncertaintySet.vertices[0]"));
   v.vertices = {{{"gain", 0.6}}};
   EXPECT_TRUE(contains(error_of([&] { v.validate(); }), "fixed value"));
-  v.vertices = {{{"mass", NAN}}};
+  v.vertices = {{{"mass", kNaN}}};
   EXPECT_TRUE(contains(error_of([&] { v.validate(); }), "must be finite"));
   v.vertices = {{{"mass", 3.0}, {"friction", 7.0}, {"gain", 0.5}}};
   EXPECT_NO_THROW(v.validate());
@@ -211,7 +215,7 @@ TEST(UncertaintySampling, UnitSampleAndFromUnit) {
 
   EXPECT_THROW(smc::verify::from_unit(set, {0.5}), std::invalid_argument);
   EXPECT_THROW(smc::verify::from_unit(set, {0.5, 1.5}), std::invalid_argument);
-  EXPECT_THROW(smc::verify::from_unit(set, {NAN, 0.5}), std::invalid_argument);
+  EXPECT_THROW(smc::verify::from_unit(set, {kNaN, 0.5}), std::invalid_argument);
 }
 
 }  // namespace
