@@ -2,8 +2,13 @@
 // Shared by the `synth design` CLI tests: a test suite that runs `synth design FILE -o DIR`
 // once (SetUpTestSuite) and removes DIR afterwards, and the firmware check that compiles a
 // C99 program against a generated gains.h and links it with the runtime library.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "synth_runner.hpp"
@@ -14,13 +19,55 @@
 
 namespace smc::cli_test {
 
+/// `synth design PATH -o DEST`, computed once per (design file content, synth binary) and
+/// shared by the test processes: CTest runs every test case in its own process, so a suite's
+/// SetUpTestSuite alone would redo the design for each case (over a minute each under ASan).
+/// The first process runs it into a cache directory under a file lock; every process then
+/// copies the pristine outputs into its own DEST, so the tests stay isolated.
+inline Run cached_design_run(const std::string& path, const std::string& dest) {
+  namespace fs = std::filesystem;
+  const std::string exe = SMCSYNTH_SYNTH_EXE;
+  std::error_code ec;
+  const auto stamp = std::to_string(fs::file_size(exe, ec)) + ":" +
+                     std::to_string(fs::last_write_time(exe, ec).time_since_epoch().count());
+  const std::size_t key = std::hash<std::string>{}(path + "\n" + read_text(path) + "\n" + exe + "\n" + stamp);
+  const std::string cache = ::testing::TempDir() + "smcsynth_design_cache_" + std::to_string(key);
+  const int lock = ::open((cache + ".lock").c_str(), O_CREAT | O_RDWR, 0600);
+  if (lock >= 0) ::flock(lock, LOCK_EX);
+  Run run;
+  const fs::path done = fs::path(cache) / ".run" / "exit_code";
+  if (fs::exists(done)) {
+    run.exit_code = std::stoi(read_text(done.string()));
+    run.out = read_text(cache + "/.run/out");
+    run.err = read_text(cache + "/.run/err");
+  } else {
+    fs::remove_all(cache, ec);
+    fs::create_directories(cache);
+    run = run_synth({"design", path, "-o", cache});
+    fs::create_directories(cache + "/.run");
+    std::ofstream(cache + "/.run/out", std::ios::binary) << run.out;
+    std::ofstream(cache + "/.run/err", std::ios::binary) << run.err;
+    std::ofstream(done) << run.exit_code;  // last: marks the entry complete
+  }
+  if (lock >= 0) {
+    ::flock(lock, LOCK_UN);
+    ::close(lock);
+  }
+  for (const auto& entry : fs::directory_iterator(cache)) {
+    if (entry.path().filename() == ".run") continue;
+    fs::copy(entry.path(), fs::path(dest) / entry.path().filename(),
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  }
+  return run;
+}
+
 /// `Design::path()` names the design file; each Design gets its own static run.
 template <class Design>
 class DesignRunSuite : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(make_temp_dir());
-    run_ = new ::smc::cli_test::Run(run_synth({"design", Design::path(), "-o", *dir_}));
+    run_ = new ::smc::cli_test::Run(cached_design_run(Design::path(), *dir_));
   }
   static void TearDownTestSuite() {
     std::filesystem::remove_all(*dir_);

@@ -457,7 +457,7 @@ CampaignResult run_campaign(const UncertaintySet& set, const SampleEvaluator& ev
       }
       const bool stop = exchange->broadcast_stop(failure != nullptr);
       if (failure) std::rethrow_exception(failure);
-      if (stop) throw std::runtime_error("campaign: stopped by rank 0 (its error message says why)");
+      if (stop) throw StoppedByRoot();
     }
     done += count;
     progress.update(done);

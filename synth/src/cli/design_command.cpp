@@ -1,6 +1,7 @@
 #include "design_command.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -51,6 +52,7 @@ struct RecipeDriver {
   std::string controller;      ///< runtime controller type of its gain sets
   std::string design_sha256;
   std::string first_scenario;
+  std::vector<std::string> scenarios;  ///< every scenario's name, in the design file's order
   std::function<recipes::RecipeOutcome()> design;
   std::function<recipes::RecipeOutcome()> choose;
   std::function<recipes::RecipeOutcome(const emit::GainSet&)> verify;
@@ -69,6 +71,7 @@ void bind(RecipeDriver& d, std::shared_ptr<const Spec> spec, recipes::RecipeOutc
           verify::SampleEvaluator (*evaluator)(const Spec&, const emit::GainSet&, const std::string&)) {
   d.design_sha256 = spec->design_sha256;
   d.first_scenario = spec->scenarios.front().name;
+  for (const auto& sc : spec->scenarios) d.scenarios.push_back(sc.name);
   d.campaign = spec->campaign;
   d.design = [spec, design] { return design(*spec); };
   d.choose = [spec, choose] { return choose(*spec); };
@@ -84,6 +87,15 @@ void bind(RecipeDriver& d, std::shared_ptr<const Spec> spec, recipes::RecipeOutc
 }
 
 /// Reads (and validates) the design file of `recipe`.
+/// Refuses an unknown --scenario before any design work (the recipes' own check comes only
+/// after the gains were chosen, seconds later).
+void check_scenario(const RecipeDriver& d, const std::string& name) {
+  if (name.empty() || std::find(d.scenarios.begin(), d.scenarios.end(), name) != d.scenarios.end()) return;
+  std::string names;
+  for (const auto& n : d.scenarios) names += (names.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("--scenario: no scenario '" + name + "' in the design (scenarios: " + names + ")");
+}
+
 RecipeDriver make_driver(const std::string& recipe, const std::string& path) {
   RecipeDriver d;
   if (recipe == "eha") {
@@ -178,6 +190,7 @@ int run_campaign(const CampaignArgs& args) {
   const bool root = processes.rank() == 0;
   const std::string recipe = recipes::design_file_recipe(args.file);
   const RecipeDriver driver = make_driver(recipe, args.file);
+  check_scenario(driver, args.scenario);
   recipes::CampaignSpec spec = driver.campaign;
   if (!spec.present || spec.set.parameters.empty()) {
     throw std::invalid_argument(args.file + ": campaign: the design file has no [campaign] table with [[campaign.parameter]]");
@@ -208,15 +221,22 @@ int run_campaign(const CampaignArgs& args) {
       out_error = "--out: cannot create directory '" + args.out_dir + "'" + (ec ? ": " + ec.message() : "");
     }
   }
+  // A rank other than 0 that is stopped by rank 0's error leaves quietly with 0: rank 0 reports
+  // the error and exits non-zero, which is the job's status; an error exit here could make the
+  // launcher kill rank 0 before it has printed why.
   const bool stop = processes.exchange ? processes.exchange->broadcast_stop(!out_error.empty()) : !out_error.empty();
   if (!out_error.empty()) throw std::invalid_argument(out_error);
-  if (stop) throw std::invalid_argument("--out: rank 0 cannot create directory '" + args.out_dir + "'");
+  if (stop) return kExitCertified;
   const std::size_t samples = args.samples > 0 ? static_cast<std::size_t>(args.samples) : (spec.samples > 0 ? spec.samples : 100);
   const unsigned threads = args.threads >= 0 ? static_cast<unsigned>(args.threads) : spec.threads;
   const std::uint64_t seed = args.seed >= 0 ? static_cast<std::uint64_t>(args.seed) : spec.seed;
-  const recipes::CampaignRun run = recipes::run_campaign_study(spec, evaluator, samples, threads, seed,
-                                                               args.worst_case || spec.worst_case, !args.quiet && root,
-                                                               processes.exchange.get());
+  recipes::CampaignRun run;
+  try {
+    run = recipes::run_campaign_study(spec, evaluator, samples, threads, seed, args.worst_case || spec.worst_case,
+                                      !args.quiet && root, processes.exchange.get());
+  } catch (const verify::StoppedByRoot&) {
+    return kExitCertified;  // as above: rank 0 reports the error
+  }
   if (!root) return kExitCertified;  // this rank's share is in rank 0's result
   emit::Report report;
   report.title = "Campaign: " + args.file;
@@ -296,6 +316,7 @@ int run_verify(const VerifyArgs& args) {
 int run_simulate(const SimulateArgs& args) {
   const std::string recipe = recipes::design_file_recipe(args.file);
   const RecipeDriver driver = make_driver(recipe, args.file);
+  check_scenario(driver, args.scenario);
   const std::string& controller = driver.controller;
   const std::string scenario = !args.scenario.empty() ? args.scenario : driver.first_scenario;
   bool certified = true;

@@ -148,7 +148,7 @@ struct CampaignResult {
 /// empty evaluator, a non-finite envelope grid, or an outcome whose envelope_values length
 /// differs from the grid's; rethrows an evaluator's exception (the lowest index's; in a shared
 /// campaign rank 0 rethrows it as std::invalid_argument or std::runtime_error with its
-/// message, the other ranks throw std::runtime_error "campaign: stopped by rank 0 …").
+/// message, the other ranks throw StoppedByRoot, a std::runtime_error "campaign: stopped by rank 0 …").
 CampaignResult run_campaign(const UncertaintySet& set, const SampleEvaluator& evaluator,
                             const CampaignOptions& options, const std::vector<double>& envelope_grid = {});
 

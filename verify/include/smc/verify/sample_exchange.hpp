@@ -11,6 +11,7 @@
 #include "smc/verify/campaign.hpp"
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,13 @@ std::vector<char> encode_shard_outcomes(const std::vector<ShardOutcome>& outcome
 /// Inverse of encode_shard_outcomes(); throws std::runtime_error "shard outcomes: …" on a
 /// truncated or malformed buffer.
 std::vector<ShardOutcome> decode_shard_outcomes(const char* data, std::size_t size);
+
+/// Thrown by run_campaign() on the ranks other than 0 when rank 0 stopped the campaign on an
+/// error (which rank 0 reports itself).
+class StoppedByRoot : public std::runtime_error {
+ public:
+  StoppedByRoot() : std::runtime_error("campaign: stopped by rank 0 (its error message says why)") {}
+};
 
 /// The transport between the processes of one campaign. Every method is collective: every
 /// process calls it the same number of times in the same order.
