@@ -91,8 +91,29 @@ for pkg in "${packages[@]}"; do
   fi
 done
 
+# The optimised BLAS/LAPACK: Debian's OpenBLAS (pthreads) through the alternatives system, so
+# that CSDP, SLICOT and the doubling Riccati solver (which call BLAS/LAPACK) use it. Debian
+# ranks it above the reference BLAS by default; an administrator's manual choice of another
+# library is changed back only here, explicitly.
+select_openblas() {
+  local arch name target
+  arch="$(dpkg-architecture -qDEB_HOST_MULTIARCH 2>/dev/null || echo x86_64-linux-gnu)"
+  for name in libblas.so.3 liblapack.so.3; do
+    target="/usr/lib/${arch}/openblas-pthread/${name}"
+    [[ -e "$target" ]] || continue
+    if [[ "$(update-alternatives --query "${name}-${arch}" 2>/dev/null | sed -n 's/^Value: //p')" != "$target" ]]; then
+      echo "==> [setup] selecting OpenBLAS for ${name} (update-alternatives)"
+      "${as_root[@]}" update-alternatives --set "${name}-${arch}" "$target"
+    fi
+  done
+}
+
 if [[ ${#missing[@]} -eq 0 ]]; then
   echo "==> [setup] all packages already installed"
+  if [[ $check_only -eq 0 ]]; then
+    if [[ "$(id -u)" -eq 0 ]]; then as_root=(); elif command -v sudo >/dev/null 2>&1; then as_root=(sudo -E); else exit 0; fi
+    select_openblas
+  fi
   exit 0
 fi
 
@@ -129,4 +150,5 @@ if [[ ${#still_missing[@]} -ne 0 ]]; then
   echo "setup.sh: still not installed: ${still_missing[*]}" >&2
   exit 1
 fi
+select_openblas
 echo "==> [setup] done"
