@@ -40,6 +40,7 @@ blas_pkg="$(dpkg -S "$blas_path" 2>/dev/null | cut -d: -f1 | head -1)"
 blas_ver="$( [[ -n "$blas_pkg" ]] && dpkg-query -W -f='${Version}' "$blas_pkg" 2>/dev/null)"
 cpu="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
 cxx="$(grep -m1 '^CMAKE_CXX_COMPILER:' "$build/CMakeCache.txt" | cut -d= -f2)"
+octave="$(octave-cli --version 2>/dev/null | head -1 | awk '{print $NF}')"
 {
   echo "### Full run of bench/run_all.sh"
   echo
@@ -47,7 +48,7 @@ cxx="$(grep -m1 '^CMAKE_CXX_COMPILER:' "$build/CMakeCache.txt" | cut -d= -f2)"
   echo "- Machine: ${cpu:-$(uname -m)}, $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo)"
   echo "- BLAS: $blas_path${blas_pkg:+ ($blas_pkg $blas_ver)}"
   echo "- Compiler: $("${cxx:-c++}" --version | head -1), Release"
-  echo "- Peers: CVXOPT $($py -c 'import cvxopt; print(cvxopt.__version__)' 2>/dev/null || echo absent), SciPy $($py -c 'import scipy; print(scipy.__version__)' 2>/dev/null || echo absent), Octave $(octave-cli --version 2>/dev/null | head -1 | awk '{print $NF}' || true)"
+  echo "- Peers: CVXOPT $($py -c 'import cvxopt; print(cvxopt.__version__)' 2>/dev/null || echo absent), SciPy $($py -c 'import scipy; print(scipy.__version__)' 2>/dev/null || echo absent), Octave ${octave:-absent}"
   echo "- Commit: $(git -C "$root" rev-parse --short HEAD 2>/dev/null)$(git -C "$root" diff --quiet 2>/dev/null || echo ' (with local changes)')"
   echo
 } >>"$report"
