@@ -86,7 +86,6 @@ void bind(RecipeDriver& d, std::shared_ptr<const Spec> spec, recipes::RecipeOutc
   };
 }
 
-/// Reads (and validates) the design file of `recipe`.
 /// Refuses an unknown --scenario before any design work (the recipes' own check comes only
 /// after the gains were chosen, seconds later).
 void check_scenario(const RecipeDriver& d, const std::string& name) {
@@ -96,6 +95,7 @@ void check_scenario(const RecipeDriver& d, const std::string& name) {
   throw std::invalid_argument("--scenario: no scenario '" + name + "' in the design (scenarios: " + names + ")");
 }
 
+/// Reads (and validates) the design file of `recipe`.
 RecipeDriver make_driver(const std::string& recipe, const std::string& path) {
   RecipeDriver d;
   if (recipe == "eha") {
