@@ -145,23 +145,9 @@ def read_design(path, scenario_name):
 # ----------------------------------------------------------------------------- signals
 # verify/src/signal.cpp: piecewise-linear base (moves) plus sines on [start, end).
 
-def signal_value(s, t):
-    v = s["initial"]
-    for mt, target, dur in s["moves"]:
-        if t < mt:
-            break
-        if dur <= 0.0 or t >= mt + dur:
-            v = target
-        else:
-            v += (target - v) * (t - mt) / dur
-            break
-    for a, f, ph, t0, t1 in s["sines"]:
-        if t0 <= t < t1:
-            v += a * math.sin(TWO_PI * f * (t - t0) + ph)
-    return v
-
-
-def signal_slope(s, t):
+def signal_derivatives(s, t):
+    """(value, slope, curvature) of the signal at t: the moves' ramp (its slope while it moves)
+    plus the sines and their first two derivatives."""
     v = s["initial"]
     slope = 0.0
     for mt, target, dur in s["moves"]:
@@ -171,21 +157,21 @@ def signal_slope(s, t):
             v = target
         else:
             slope = (target - v) / dur
+            v += (target - v) * (t - mt) / dur
             break
+    curvature = 0.0
     for a, f, ph, t0, t1 in s["sines"]:
         if t0 <= t < t1:
             w = TWO_PI * f
-            slope += a * w * math.cos(w * (t - t0) + ph)
-    return slope
+            arg = w * (t - t0) + ph
+            v += a * math.sin(arg)
+            slope += a * w * math.cos(arg)
+            curvature -= a * w * w * math.sin(arg)
+    return v, slope, curvature
 
 
-def signal_curvature(s, t):
-    c = 0.0
-    for a, f, ph, t0, t1 in s["sines"]:
-        if t0 <= t < t1:
-            w = TWO_PI * f
-            c -= a * w * w * math.sin(w * (t - t0) + ph)
-    return c
+def signal_value(s, t):
+    return signal_derivatives(s, t)[0]
 
 
 def signal_next_breakpoint(s, t):
@@ -345,9 +331,9 @@ def simulate(cfg, gains, method, rtol, atol, max_step=INF, live_start=False):
                            "S", "phi", "p_hat", "saturated")}
     while True:
         if due(t0 + si * ts, t) and t < t_final:
-            xd = (signal_value(ref, t), signal_slope(ref, t), signal_curvature(ref, t))
+            xd = signal_derivatives(ref, t)
             tn = t + ts
-            xn = (signal_value(ref, tn), signal_slope(ref, tn), signal_curvature(ref, tn))
+            xn = signal_derivatives(ref, tn)
             v = ctrl.step((x[0], x[1], x[2]), xd, xn)
             if ctrl.saturated:
                 saturated_samples += 1
