@@ -15,7 +15,7 @@ option(SMCSYNTH_WERROR "Treat warnings in smcsynth's own code as errors" ON)
 option(SMCSYNTH_RUNTIME_ONLY "Build only smcsynth::runtime (no Eigen, no solvers)" OFF)
 option(SMCSYNTH_BUILD_BENCH "Build the Google Benchmark runtime benchmarks in bench/ (not run by CTest)" OFF)
 option(SMCSYNTH_WITH_MPI "Build synth campaign with MPI: mpirun -n K shares the samples (OpenMPI, libopenmpi-dev)" OFF)
-option(SMCSYNTH_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; instruments our libraries for coverage)" OFF)
+option(SMCSYNTH_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; instruments smcsynth_synth, where the parsers live, for coverage)" OFF)
 set(SMCSYNTH_SANITIZE "" CACHE STRING
     "Semicolon-separated sanitizers for our own targets, e.g. address;undefined")
 
