@@ -238,6 +238,58 @@ std::string percent(double fraction) {
   return os.str();
 }
 
+/// A slot as it travels to rank 0: its outcome (moved out), or its exception's kind and text.
+ShardOutcome to_shard(Slot& slot) {
+  ShardOutcome out;
+  out.index = slot.index;
+  if (!slot.error) {
+    out.outcome = std::move(slot.outcome);
+    return out;
+  }
+  out.error = ShardOutcome::Error::other;
+  try {
+    std::rethrow_exception(slot.error);
+  } catch (const std::invalid_argument& e) {
+    out.error = ShardOutcome::Error::invalid_argument;
+    out.error_message = e.what();
+  } catch (const std::exception& e) {
+    out.error_message = e.what();
+  } catch (...) {
+    out.error_message = "unknown exception";
+  }
+  return out;
+}
+
+/// Rank 0: every process's outcomes of the round [begin, begin + count) as slots in index
+/// order (parameters not yet filled). Throws std::runtime_error if an index is missing,
+/// repeated or outside the round.
+std::vector<Slot> slots_of_round(std::vector<ShardOutcome> all, std::uint64_t begin, std::size_t count) {
+  if (all.size() != count) {
+    throw std::runtime_error("campaign: rank 0 received " + std::to_string(all.size()) + " outcomes of a round of " +
+                             std::to_string(count) + " samples");
+  }
+  std::vector<Slot> slots(count);
+  std::vector<char> seen(count, 0);
+  for (ShardOutcome& o : all) {
+    if (o.index < begin || o.index >= begin + count || seen[o.index - begin] != 0) {
+      throw std::runtime_error("campaign: rank 0 received sample " + std::to_string(o.index) +
+                               " twice or outside the round");
+    }
+    const auto at = static_cast<std::size_t>(o.index - begin);
+    seen[at] = 1;
+    Slot& slot = slots[at];
+    slot.index = o.index;
+    if (o.error == ShardOutcome::Error::invalid_argument) {
+      slot.error = std::make_exception_ptr(std::invalid_argument(o.error_message));
+    } else if (o.error != ShardOutcome::Error::none) {
+      slot.error = std::make_exception_ptr(std::runtime_error(o.error_message));
+    } else {
+      slot.outcome = std::move(o.outcome);
+    }
+  }
+  return slots;
+}
+
 }  // namespace
 
 void CampaignOptions::validate() const {
@@ -384,7 +436,6 @@ CampaignResult run_campaign(const UncertaintySet& set, const SampleEvaluator& ev
       slot.error = std::current_exception();
     }
   });
-  std::vector<Slot> merged;  // rank 0 of a shared campaign: the round's slots in index order
 
   for (std::size_t done = 0; done < options.samples;) {
     const std::size_t count = std::min(round, options.samples - done);
@@ -398,52 +449,14 @@ CampaignResult run_campaign(const UncertaintySet& set, const SampleEvaluator& ev
       }
       for (std::size_t s = 0; s < local; ++s) reduce(slots[s]);
     } else {
-      std::vector<ShardOutcome> mine(local);
-      for (std::size_t s = 0; s < local; ++s) {
-        mine[s].index = slots[s].index;
-        if (slots[s].error) {
-          mine[s].error = ShardOutcome::Error::other;
-          try {
-            std::rethrow_exception(slots[s].error);
-          } catch (const std::invalid_argument& e) {
-            mine[s].error = ShardOutcome::Error::invalid_argument;
-            mine[s].error_message = e.what();
-          } catch (const std::exception& e) {
-            mine[s].error_message = e.what();
-          } catch (...) {
-            mine[s].error_message = "unknown exception";
-          }
-        } else {
-          mine[s].outcome = std::move(slots[s].outcome);
-        }
-      }
+      std::vector<ShardOutcome> mine;
+      mine.reserve(local);
+      for (std::size_t s = 0; s < local; ++s) mine.push_back(to_shard(slots[s]));
       std::vector<ShardOutcome> all = exchange->gather(mine);
       std::exception_ptr failure;
       if (me == 0) {
         try {
-          merged.assign(count, Slot{});
-          std::vector<char> seen(count, 0);
-          if (all.size() != count) {
-            throw std::runtime_error("campaign: rank 0 received " + std::to_string(all.size()) + " outcomes of a round of " +
-                                     std::to_string(count) + " samples");
-          }
-          for (ShardOutcome& o : all) {
-            if (o.index < round_begin || o.index >= round_begin + count || seen[o.index - round_begin] != 0) {
-              throw std::runtime_error("campaign: rank 0 received sample " + std::to_string(o.index) +
-                                       " twice or outside the round");
-            }
-            const std::size_t at = static_cast<std::size_t>(o.index - round_begin);
-            seen[at] = 1;
-            Slot& slot = merged[at];
-            slot.index = o.index;
-            if (o.error == ShardOutcome::Error::invalid_argument) {
-              slot.error = std::make_exception_ptr(std::invalid_argument(o.error_message));
-            } else if (o.error != ShardOutcome::Error::none) {
-              slot.error = std::make_exception_ptr(std::runtime_error(o.error_message));
-            } else {
-              slot.outcome = std::move(o.outcome);
-            }
-          }
+          std::vector<Slot> merged = slots_of_round(std::move(all), round_begin, count);
           for (const Slot& slot : merged) {
             if (slot.error) std::rethrow_exception(slot.error);
           }
@@ -463,8 +476,10 @@ CampaignResult run_campaign(const UncertaintySet& set, const SampleEvaluator& ev
     progress.update(done);
   }
   progress.finish();
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (me != 0) return result;
+  if (me != 0) {
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  }
 
   if (envelope.count > 0) {
     for (std::size_t g = 0; g < grid_size; ++g) {
