@@ -42,10 +42,10 @@ if ! same_statistics "$work/t1/campaign.json" "$work/t2/campaign.json"; then
   echo "FAIL: the campaign statistics differ between 1 and 2 threads" >&2
   exit 1
 fi
-tm=0 rssm=0
+tm=0
 if command -v mpirun >/dev/null 2>&1 && ldd "$synth" | grep -q libmpi; then
   # Root in containers; rss is mpirun's own (the ranks' peak is not in it).
-  read -r tm rssm < <(seconds_of 1 "$n" "$work/tm" mpirun --allow-run-as-root --oversubscribe -n 2)
+  read -r tm _ < <(seconds_of 1 "$n" "$work/tm" mpirun --allow-run-as-root --oversubscribe -n 2)
   if ! same_statistics "$work/t1/campaign.json" "$work/tm/campaign.json"; then
     echo "FAIL: the campaign statistics differ between 1 process and 2 MPI ranks" >&2
     exit 1
