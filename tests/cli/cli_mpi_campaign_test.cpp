@@ -1,6 +1,7 @@
 // `synth campaign` beyond one process. In a build with SMCSYNTH_WITH_MPI (SMCSYNTH_MPIEXEC is
 // the launcher): `mpirun -n 2 synth campaign` shares the samples and its merged campaign.json
-// and worst.json equal a one-process run's, apart from the timing and process counts. In a
+// and worst.json equal a one-process run's, apart from the timing and process counts; with
+// --worst-case the ranks share the search too, deterministically. In a
 // build without MPI: a launch as one of several processes is refused with one line.
 #include <cstdlib>
 #include <string>
@@ -46,6 +47,34 @@ TEST(MpiCampaign, TwoRanksGiveTheOneProcessStatisticsBitForBit) {
   EXPECT_EQ(two.at("processes"), 2);
   EXPECT_EQ(statistics_of(dir + "/two/campaign.json"), statistics_of(dir + "/one/campaign.json"));
   EXPECT_EQ(read_text(dir + "/two/worst.json"), read_text(dir + "/one/worst.json"));
+}
+
+TEST(MpiCampaign, TwoRanksShareTheWorstCaseSearchDeterministically) {
+  const std::string dir = make_temp_dir();
+  const auto launch = [&](const std::string& out_dir) {
+    const std::string mpirun = std::string(SMCSYNTH_MPIEXEC) + " --allow-run-as-root --oversubscribe -n 2 " +
+                               SMCSYNTH_SYNTH_EXE + " campaign " + kEha + " --samples 12 --seed 4 --threads 1" +
+                               " --worst-case --quiet -o " + out_dir;
+    std::string out;
+    const int status = smc::cli_test::shell(mpirun, &out);
+    EXPECT_EQ(status, 0) << mpirun << "\n" << out;
+    EXPECT_NE(out.find("on 2 processes"), std::string::npos) << out;
+    EXPECT_EQ(out.find("worst case:"), out.rfind("worst case:")) << "only rank 0 reports\n" << out;
+    nlohmann::json j = nlohmann::json::parse(read_text(out_dir + "/campaign.json"));
+    EXPECT_GT(j.at("worst_case").at("seconds").get<double>(), 0.0);
+    j["worst_case"].erase("seconds");
+    return j;
+  };
+  const nlohmann::json first = launch(dir + "/a");
+  const nlohmann::json second = launch(dir + "/b");
+  const nlohmann::json& w = first.at("worst_case");
+  EXPECT_EQ(w.at("processes"), 2);
+  EXPECT_GT(w.at("evaluations").get<int>(), 12);
+  // The campaign's worst sample is one of the local starts, so the search is at least as bad.
+  EXPECT_LE(w.at("min_margin").get<double>(), first.at("worst").at(0).at("min_margin").get<double>());
+  EXPECT_EQ(w, second.at("worst_case"));  // deterministic for a given number of ranks
+  EXPECT_EQ(read_text(dir + "/a/worst.json"), read_text(dir + "/b/worst.json"));
+  EXPECT_NE(read_text(dir + "/a/worst.json").find("worst-case search"), std::string::npos);
 }
 
 TEST(MpiCampaign, AnUnwritableOutputDirectoryStopsEveryRankWithOneError) {

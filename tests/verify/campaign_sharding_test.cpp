@@ -1,12 +1,12 @@
 // Campaigns shared among processes (verify/sample_exchange.hpp) without MPI: K ranks are K
-// threads joined by an in-memory SampleExchange that really encodes and decodes every outcome.
+// threads joined by an in-memory SampleExchange (in_memory_exchange.hpp); every outcome really
+// travels encoded.
 // The merged result must be bit-identical to a one-process run for any K, thread count and
 // batch; an evaluator's error must stop every rank; the outcome encoding must round-trip
 // NaN payloads and reject truncated buffers. (The MPI transport itself: tests/cli.)
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -22,6 +22,7 @@
 #include "smc/verify/campaign.hpp"
 #include "smc/verify/sample_exchange.hpp"
 #include "smc/verify/uncertainty.hpp"
+#include "in_memory_exchange.hpp"
 
 namespace {
 
@@ -31,69 +32,6 @@ using smc::verify::SampleOutcome;
 using smc::verify::ShardOutcome;
 using smc::verify::UncertainParameter;
 using smc::verify::UncertaintySet;
-
-/// A reusable barrier for `parties` threads.
-class Barrier {
- public:
-  explicit Barrier(unsigned parties) : parties_(parties) {}
-  void wait() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    const std::uint64_t generation = generation_;
-    if (++arrived_ == parties_) {
-      arrived_ = 0;
-      ++generation_;
-      changed_.notify_all();
-      return;
-    }
-    changed_.wait(lock, [&] { return generation_ != generation; });
-  }
-
- private:
-  unsigned parties_;
-  unsigned arrived_ = 0;
-  std::uint64_t generation_ = 0;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-};
-
-/// What the ranks of one in-memory "communicator" share.
-struct SharedWorld {
-  explicit SharedWorld(unsigned n) : size(n), barrier(n), buffers(n) {}
-  unsigned size;
-  Barrier barrier;
-  std::vector<std::vector<char>> buffers;  // one encoded contribution per rank
-  bool stop = false;
-};
-
-class InMemoryExchange final : public smc::verify::SampleExchange {
- public:
-  InMemoryExchange(SharedWorld& world, unsigned rank) : world_(world), rank_(rank) {}
-  unsigned rank() const override { return rank_; }
-  unsigned size() const override { return world_.size; }
-  std::vector<ShardOutcome> gather(const std::vector<ShardOutcome>& local) override {
-    world_.buffers[rank_] = smc::verify::encode_shard_outcomes(local);
-    world_.barrier.wait();
-    std::vector<ShardOutcome> all;
-    if (rank_ == 0) {
-      for (const auto& b : world_.buffers) {
-        for (auto& o : smc::verify::decode_shard_outcomes(b.data(), b.size())) all.push_back(std::move(o));
-      }
-    }
-    world_.barrier.wait();  // rank 0 has read every buffer before the next round overwrites them
-    return all;
-  }
-  bool broadcast_stop(bool stop) override {
-    if (rank_ == 0) world_.stop = stop;
-    world_.barrier.wait();
-    const bool result = world_.stop;
-    world_.barrier.wait();
-    return result;
-  }
-
- private:
-  SharedWorld& world_;
-  unsigned rank_;
-};
 
 UncertaintySet two_parameters() {
   UncertaintySet set;
@@ -151,13 +89,13 @@ std::string fingerprint(const CampaignResult& r) {
 std::vector<CampaignResult> run_shared(unsigned ranks, CampaignOptions options,
                                        const smc::verify::SampleEvaluator& evaluator,
                                        std::vector<std::string>* messages = nullptr) {
-  SharedWorld world(ranks);
+  smc::verify_test::SharedWorld world(ranks);
   std::vector<CampaignResult> results(ranks);
   std::vector<std::exception_ptr> errors(ranks);
   std::vector<std::thread> threads;
   for (unsigned r = 0; r < ranks; ++r) {
     threads.emplace_back([&, r] {
-      InMemoryExchange exchange(world, r);
+      smc::verify_test::InMemoryExchange exchange(world, r);
       CampaignOptions o = options;
       o.exchange = &exchange;
       try {

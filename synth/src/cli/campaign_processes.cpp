@@ -35,8 +35,8 @@ void check(int code, const char* call) {
   }
 }
 
-/// verify::SampleExchange over MPI_COMM_WORLD: MPI_Gather of the encoded sizes, MPI_Gatherv of
-/// the bytes to rank 0, MPI_Bcast of rank 0's stop flag. Owns the MPI session.
+/// verify::SampleExchange over MPI_COMM_WORLD: MPI_Gather of the sizes and MPI_Gatherv of the
+/// bytes to rank 0; MPI_Bcast of rank 0's size, then of its bytes. Owns the MPI session.
 ///
 /// Every call goes through the standard profiling names (PMPI_*): Debian's sequential MUMPS,
 /// which Ipopt links, exports dummy MPI_Init, MPI_Comm_rank and MPI_Finalize that would
@@ -63,11 +63,10 @@ class MpiSampleExchange final : public verify::SampleExchange {
   unsigned rank() const override { return rank_; }
   unsigned size() const override { return size_; }
 
-  std::vector<verify::ShardOutcome> gather(const std::vector<verify::ShardOutcome>& local) override {
-    const std::vector<char> bytes = verify::encode_shard_outcomes(local);
+  std::vector<std::vector<char>> gather_bytes(const std::vector<char>& bytes) override {
     if (bytes.size() > static_cast<std::size_t>(INT_MAX)) {
-      throw std::runtime_error("campaign: one round of rank " + std::to_string(rank_) + " encodes to " +
-                               std::to_string(bytes.size()) + " bytes, beyond MPI's int counts; use a smaller batch");
+      throw std::runtime_error("MPI exchange: rank " + std::to_string(rank_) + " sends " + std::to_string(bytes.size()) +
+                               " bytes at once, beyond MPI's int counts; use a smaller campaign batch");
     }
     int mine = static_cast<int>(bytes.size());
     std::vector<int> counts(rank_ == 0 ? size_ : 0);
@@ -76,7 +75,7 @@ class MpiSampleExchange final : public verify::SampleExchange {
     std::size_t total = 0;
     for (std::size_t r = 0; r < counts.size(); ++r) {
       if (total > static_cast<std::size_t>(INT_MAX - counts[r])) {
-        throw std::runtime_error("campaign: one round encodes to more than INT_MAX bytes at rank 0; use a smaller batch");
+        throw std::runtime_error("MPI exchange: the ranks send more than INT_MAX bytes at once to rank 0; use a smaller campaign batch");
       }
       offsets[r] = static_cast<int>(total);
       total += static_cast<std::size_t>(counts[r]);
@@ -85,18 +84,24 @@ class MpiSampleExchange final : public verify::SampleExchange {
     check(PMPI_Gatherv(bytes.data(), mine, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0,
                       MPI_COMM_WORLD),
           "MPI_Gatherv");
-    std::vector<verify::ShardOutcome> out;
+    std::vector<std::vector<char>> out;
     for (std::size_t r = 0; r < counts.size(); ++r) {
-      auto part = verify::decode_shard_outcomes(all.data() + offsets[r], static_cast<std::size_t>(counts[r]));
-      for (auto& o : part) out.push_back(std::move(o));
+      const auto* first = all.data() + offsets[r];
+      out.emplace_back(first, first + counts[r]);
     }
     return out;
   }
 
-  bool broadcast_stop(bool stop) override {
-    int flag = stop ? 1 : 0;
-    check(PMPI_Bcast(&flag, 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Bcast");
-    return flag != 0;
+  std::vector<char> broadcast_bytes(const std::vector<char>& bytes) override {
+    if (rank_ == 0 && bytes.size() > static_cast<std::size_t>(INT_MAX)) {
+      throw std::runtime_error("MPI exchange: rank 0 broadcasts " + std::to_string(bytes.size()) +
+                               " bytes at once, beyond MPI's int counts");
+    }
+    int count = rank_ == 0 ? static_cast<int>(bytes.size()) : 0;
+    check(PMPI_Bcast(&count, 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Bcast");
+    std::vector<char> out = rank_ == 0 ? bytes : std::vector<char>(static_cast<std::size_t>(count));
+    if (count > 0) check(PMPI_Bcast(out.data(), count, MPI_CHAR, 0, MPI_COMM_WORLD), "MPI_Bcast");
+    return out;
   }
 
  private:

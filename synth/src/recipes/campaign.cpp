@@ -237,8 +237,10 @@ CampaignRun run_campaign_study(const CampaignSpec& spec, const verify::SampleEva
   o.progress = progress;
   o.exchange = exchange;
   run.campaign = verify::run_campaign(spec.set, evaluator, o, envelope_grid());
-  if (!run.campaign.reduced) return run;  // another rank's share: rank 0 has the statistics
-  if (spec.max_failure_probability && run.campaign.failure_upper_bound > *spec.max_failure_probability) {
+  // With several processes only rank 0 holds the statistics (the others' shares are in them);
+  // every process takes part in the worst-case search, whose plan rank 0 decides.
+  const bool reduced = run.campaign.reduced;
+  if (reduced && spec.max_failure_probability && run.campaign.failure_upper_bound > *spec.max_failure_probability) {
     run.failures.push_back("campaign: failure probability <= " + num(run.campaign.failure_upper_bound) +
                            " (95 % Clopper-Pearson, " + std::to_string(run.campaign.failed) + " of " +
                            std::to_string(run.campaign.samples) + " samples failed) exceeds max_failure_probability = " +
@@ -252,8 +254,9 @@ CampaignRun run_campaign_study(const CampaignSpec& spec, const verify::SampleEva
     if (w.starts.size() > 3) w.starts.resize(3);
     w.global_evaluations = spec.worst_case_evaluations / 2;
     w.local_evaluations = std::max<std::size_t>(1, (spec.worst_case_evaluations - w.global_evaluations) / (1 + w.starts.size()));
+    w.exchange = exchange;
     run.worst_case = verify::find_worst_case(spec.set, evaluator, w);
-    if (run.worst_case->status == verify::WorstCaseStatus::counterexample_found) {
+    if (reduced && run.worst_case->status == verify::WorstCaseStatus::counterexample_found) {
       run.failures.push_back("worst-case search: counterexample at " + parameters_text(run.worst_case->parameters) +
                              " (margin " + num(run.worst_case->min_margin) + ": " + run.worst_case->failure + ")");
     }
@@ -367,7 +370,8 @@ std::string campaign_json(const CampaignRun& run) {
   if (run.worst_case) {
     const auto& w = *run.worst_case;
     nlohmann::ordered_json s = {{"status", verify::to_string(w.status)}, {"min_margin", finite_or_null(w.min_margin)},
-                                {"pass", w.pass}, {"failure", w.failure}, {"evaluations", w.evaluations}};
+                                {"pass", w.pass}, {"failure", w.failure}, {"evaluations", w.evaluations},
+                                {"processes", w.processes}, {"seconds", w.seconds}};
     for (const auto& [k, v] : w.parameters) s["parameters"][k] = v;
     j["worst_case"] = s;
   }

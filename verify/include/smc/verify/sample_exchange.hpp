@@ -5,6 +5,7 @@
 // reduces them in index order exactly as a single process does. The reduction is the same
 // code and sees the same outcomes in the same order, so the merged statistics are
 // bit-identical to a one-process run of the same campaign (same seed, any thread count).
+// The worst-case search (verify/worst_case.hpp) shares its work over the same transport.
 //
 // This header knows nothing of MPI: SampleExchange is the transport, implemented with MPI in
 // the synth command line (built with SMCSYNTH_WITH_MPI) and in memory by the tests.
@@ -41,19 +42,25 @@ class StoppedByRoot : public std::runtime_error {
   StoppedByRoot() : std::runtime_error("campaign: stopped by rank 0 (its error message says why)") {}
 };
 
-/// The transport between the processes of one campaign. Every method is collective: every
-/// process calls it the same number of times in the same order.
+/// The transport between the processes of one campaign or worst-case search. Every method is
+/// collective: every process calls it the same number of times in the same order.
+/// Implementations provide the two byte collectives; the rest is built on them.
 class SampleExchange {
  public:
   virtual ~SampleExchange() = default;
   virtual unsigned rank() const = 0;  ///< this process, 0 … size() − 1
   virtual unsigned size() const = 0;  ///< number of processes (≥ 1)
-  /// Once per round: `local` holds this process's outcomes of the round. Returns, on rank 0,
-  /// the outcomes of every process (any order); on the other ranks, anything (ignored).
-  virtual std::vector<ShardOutcome> gather(const std::vector<ShardOutcome>& local) = 0;
+  /// Every process's `local` bytes, in rank order, on rank 0; an empty list on the others.
+  virtual std::vector<std::vector<char>> gather_bytes(const std::vector<char>& local) = 0;
+  /// Rank 0's `bytes` on every process (the argument of the other ranks is ignored).
+  virtual std::vector<char> broadcast_bytes(const std::vector<char>& bytes) = 0;
+
+  /// Once per campaign round: `local` holds this process's outcomes of the round. Returns, on
+  /// rank 0, the outcomes of every process (rank order); on the other ranks, nothing.
+  std::vector<ShardOutcome> gather(const std::vector<ShardOutcome>& local);
   /// Once per round, after rank 0 reduced it: rank 0's `stop` (an error ends the campaign on
   /// every process), returned on every rank.
-  virtual bool broadcast_stop(bool stop) = 0;
+  bool broadcast_stop(bool stop);
 };
 
 }  // namespace smc::verify

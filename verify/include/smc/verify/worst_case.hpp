@@ -9,7 +9,21 @@
 // when `stop_at_counterexample`, and reports the worst point either way.
 // The objective: min_margin, −1e3 for a failed simulation, +1e3 for an undefined (NaN)
 // margin of a passing sample (no information). Deterministic for a given set and options.
+//
+// Shared among K cooperating processes (options.exchange, verify/sample_exchange.hpp), every
+// process calls find_worst_case collectively and rank 0's options rule (they are broadcast):
+//   global phase: rank r runs DIRECT-L on slab r of the unit cube cut into K equal slabs along
+//     its first coordinate, with its share of the global budget (⌊G/K⌋, one more for r < G mod K);
+//   rank 0 merges the slabs' best points (a failing point first, then the lowest margin, ties
+//     to the lower rank) and broadcasts the local starts: the merged best, then options.starts;
+//   local phase: start j runs on rank j mod K with the full local budget; rank 0 merges again.
+// The result on rank 0 is deterministic for a given K (not equal to K = 1's: the slabs change
+// what DIRECT-L samples); K = 1 is exactly the single-process search. Evaluation numbers and
+// the trace count the evaluations of phase 1 rank 0, 1, …, then of phase 2 rank 0, 1, … .
+// An evaluator's exception on any rank ends the search on every rank at the end of the phase:
+// rank 0 rethrows it, the others throw StoppedByRoot.
 #include "smc/verify/campaign.hpp"
+#include "smc/verify/sample_exchange.hpp"
 #include "smc/verify/uncertainty.hpp"
 
 #include <cstddef>
@@ -26,6 +40,8 @@ struct WorstCaseOptions {
   bool stop_at_counterexample = false;   ///< stop as soon as a failing sample is found
   /// Extra local starts (parameter maps, completed with nominal values).
   std::vector<std::map<std::string, double>> starts;
+  /// Share the search among cooperating processes (null: this process alone). See above.
+  SampleExchange* exchange = nullptr;
   /// Throws std::invalid_argument "WorstCaseOptions.<field>: …".
   void validate() const;
 };
@@ -49,10 +65,15 @@ struct WorstCaseResult {
   double seconds = 0.0;
   /// (evaluation number, best margin so far) whenever the best improved: the convergence trace.
   std::vector<std::pair<std::size_t, double>> trace;
+  unsigned processes = 1;  ///< processes that shared the search
+  /// Whether this is the whole search's result: false on ranks other than 0 of a shared search
+  /// (their own share; rank 0 holds the merged result).
+  bool reduced = true;
   std::string summary() const;
 };
 
-/// Runs the search; `evaluator` is called sequentially (index = evaluation number).
+/// Runs the search; `evaluator` is called sequentially (index = evaluation number on this
+/// process).
 /// Throws std::invalid_argument for an invalid set or options.
 WorstCaseResult find_worst_case(const UncertaintySet& set, const SampleEvaluator& evaluator,
                                 const WorstCaseOptions& options = {});

@@ -67,8 +67,9 @@ struct CampaignRun {
 };
 
 /// Runs `samples` samples (and the worst-case search if `worst_case`) of `evaluator`. With an
-/// `exchange` (several processes, verify/sample_exchange.hpp) the samples are shared and only
-/// rank 0's run holds the statistics (campaign.reduced) and runs the worst-case search.
+/// `exchange` (several processes, verify/sample_exchange.hpp) the samples and the worst-case
+/// search are shared, and only rank 0's run holds the statistics and the merged worst case
+/// (campaign.reduced, worst_case->reduced).
 CampaignRun run_campaign_study(const CampaignSpec& spec, const verify::SampleEvaluator& evaluator,
                                std::size_t samples, unsigned threads, std::uint64_t seed, bool worst_case,
                                bool progress, verify::SampleExchange* exchange = nullptr);
