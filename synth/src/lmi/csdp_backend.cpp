@@ -4,6 +4,7 @@
 // param.csdp file, and printlevel is 0 so that nothing is printed.
 #include "smc/synth/lmi/csdp_backend.hpp"
 #include "smc/synth/lmi/fault_injection.hpp"
+#include "smc/synth/lmi/native_backend.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -483,12 +484,15 @@ SdpSolution CsdpBackend::solve(const SdpData& sdp, const SolverOptions& options)
 std::unique_ptr<SdpBackend> make_backend(Backend backend) {
   std::unique_ptr<SdpBackend> b;
   switch (backend) {
+    case Backend::Auto: b = std::make_unique<AutoBackend>(); break;
     case Backend::Csdp: b = std::make_unique<CsdpBackend>(); break;
+    case Backend::Native: b = std::make_unique<NativeBackend>(); break;
   }
   if (!b) throw std::invalid_argument("lmi: unknown backend");
-  // Process-wide fault-injection hook (fault_injection.hpp): SMCSYNTH_INJECT_SOLVER_FAILURE.
+  // Process-wide fault-injection hook (fault_injection.hpp): SMCSYNTH_INJECT_SOLVER_FAILURE
+  // makes CSDP fail, whichever backend was selected.
   if (const auto fault = solver_fault_from_environment()) {
-    return std::make_unique<FaultInjectionBackend>(std::move(b), *fault);
+    return std::make_unique<FaultInjectionBackend>(std::make_unique<CsdpBackend>(), *fault);
   }
   return b;
 }

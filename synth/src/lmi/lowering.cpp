@@ -1,6 +1,8 @@
 // Problem → SDPA-form SDP (see lowering.hpp), with presolve.
 #include "lowering.hpp"
 
+#include "../riccati/blas_lapack.hpp"
+
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -87,33 +89,27 @@ PresolveOutcome presolve_columns(const std::vector<UpperMap>& uppers, Index nvar
     if (gram(k, k) > 0.0) candidates.push_back(k);
   }
   const auto nc = static_cast<Index>(candidates.size());
-  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(nc, nc);
-  Eigen::VectorXd residual = Eigen::VectorXd::Ones(nc);
-  std::vector<char> chosen(static_cast<std::size_t>(nc), 0);
+  // Pivoted Cholesky of the column-normalised Gram matrix of the candidates (LAPACK dpstrf,
+  // blocked): the pivot of each step is the largest squared distance of a remaining column to
+  // the span of those taken, and it stops once that is below tol².
+  Eigen::MatrixXd normalised(nc, nc);
+  for (Index b = 0; b < nc; ++b) {
+    const Index cb = candidates[static_cast<std::size_t>(b)];
+    for (Index a = 0; a < nc; ++a) {
+      const Index ca = candidates[static_cast<std::size_t>(a)];
+      normalised(a, b) = gram(ca, cb) * scale(ca) * scale(cb);
+    }
+  }
   std::vector<Index> order;
-  for (Index step = 0; step < nc; ++step) {
-    Index best = -1;
-    double best_val = -1.0;
-    for (Index j = 0; j < nc; ++j) {
-      if (!chosen[static_cast<std::size_t>(j)] && residual(j) > best_val) {
-        best_val = residual(j);
-        best = j;
-      }
-    }
-    if (best < 0 || best_val < tol * tol) break;
-    chosen[static_cast<std::size_t>(best)] = 1;
-    const double piv = std::sqrt(best_val);
-    const Index col = static_cast<Index>(order.size());
-    L(best, col) = piv;
-    for (Index j = 0; j < nc; ++j) {
-      if (chosen[static_cast<std::size_t>(j)]) continue;
-      const Index a = candidates[static_cast<std::size_t>(j)], b = candidates[static_cast<std::size_t>(best)];
-      double v = gram(a, b) * scale(a) * scale(b);
-      for (Index p = 0; p < col; ++p) v -= L(j, p) * L(best, p);
-      L(j, col) = v / piv;
-      residual(j) -= L(j, col) * L(j, col);
-    }
-    order.push_back(best);
+  if (nc > 0) {
+    const int n = static_cast<int>(nc);
+    std::vector<int> piv(static_cast<std::size_t>(nc));
+    std::vector<double> work(2 * static_cast<std::size_t>(nc));
+    int rank = 0, info = 0;
+    const double stop = tol * tol;
+    dpstrf_("L", &n, normalised.data(), &n, piv.data(), &rank, &stop, work.data(), &info, 1);
+    if (info < 0) throw std::logic_error("lmi presolve: dpstrf rejected argument " + std::to_string(-info));
+    for (int k = 0; k < rank; ++k) order.push_back(piv[static_cast<std::size_t>(k)] - 1);
   }
   std::vector<char> keep(static_cast<std::size_t>(nvars), 0);
   for (Index j : order) keep[static_cast<std::size_t>(candidates[static_cast<std::size_t>(j)])] = 1;

@@ -20,7 +20,7 @@ std::string fmt(double v) { return smc::synth::detail::format_number(v, 6); }
 
 SolverReport report_of(const SdpSolution& s, const std::string& backend) {
   SolverReport r;
-  r.backend = backend;
+  r.backend = s.solver.empty() ? backend : backend + ":" + s.solver;
   r.backend_code = s.code;
   r.message = s.message;
   r.iterations = s.iterations;

@@ -19,7 +19,12 @@ enum class StrictMode {
   Margin,
 };
 
-enum class Backend { Csdp };
+/// The SDP solver behind Problem::solve.
+enum class Backend {
+  Auto,    ///< the native IPM for small programs, CSDP for the rest and as fallback (native_backend.hpp)
+  Csdp,    ///< CSDP always (csdp_backend.hpp)
+  Native,  ///< the native IPM always (no fallback; no infeasibility certificates)
+};
 
 struct SolverOptions {
   StrictMode strict_mode = StrictMode::FeasP;  ///< strictness handling for feasibility problems
@@ -46,7 +51,7 @@ struct SolverOptions {
   double feasibility_tolerance = 1e-8;  ///< backend primal/dual feasibility tolerance (CSDP axtol/atytol)
   double gap_tolerance = 1e-8;     ///< backend relative duality-gap tolerance (CSDP objtol)
   double time_limit = 0.0;         ///< wall-clock limit per solve in seconds; 0 = none
-  Backend backend = Backend::Csdp;
+  Backend backend = Backend::Auto;
 
   /// Throws std::invalid_argument naming the offending field and the accepted range.
   void validate() const;

@@ -4,6 +4,7 @@
 // primal–dual point with its own verdict; the LMI layer re-checks everything.
 // Tests and fault-injection wrappers implement this interface too.
 #include <Eigen/Dense>
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,6 +36,9 @@ struct SdpSolution {
   int iterations = 0;
   double seconds = 0.0;
   std::array<double, 6> dimacs{};  ///< DIMACS errors as computed by the backend
+  /// The solver that produced this answer when the backend chooses one (Backend::Auto:
+  /// "native" or "csdp"); empty otherwise.
+  std::string solver;
 };
 
 class SdpBackend {
