@@ -70,9 +70,10 @@ void lyapunov(std::istream& in, const std::string& id, Eigen::Index n, int verti
   });
   std::printf(
       "{\"kind\": \"lyapunov\", \"id\": \"%s\", \"n\": %ld, \"vertices\": %d, \"status\": \"%s\", \"certified\": %s, "
-      "\"min_margin\": %.6e, \"iterations\": %d, \"seconds\": %.6e}\n",
+      "\"min_margin\": %.6e, \"iterations\": %d, \"backend\": \"%s\", \"solver_seconds\": %.6e, \"seconds\": %.6e}\n",
       id.c_str(), static_cast<long>(n), vertices, std::string(smc::synth::lmi::to_string(result.status)).c_str(),
-      result.certified ? "true" : "false", result.min_relative_margin, result.solver.iterations, seconds);
+      result.certified ? "true" : "false", result.min_relative_margin, result.solver.iterations,
+      result.solver.backend.c_str(), result.solver.seconds, seconds);
 }
 
 void dare(std::istream& in, const std::string& id, Eigen::Index n, Eigen::Index m, int repeat) {

@@ -33,25 +33,6 @@ Index num_cols(const Expr& a, const Expr& b) {
   return std::max<Index>(std::max<Index>(a.map().cols(), b.map().cols()), 1);
 }
 
-/// Sparse Kronecker product of sparse matrices.
-Map kron_sparse(const Map& a, const Map& b) {
-  std::vector<Triplet> t;
-  t.reserve(static_cast<std::size_t>(a.nonZeros() * b.nonZeros()));
-  for (Index ka = 0; ka < a.outerSize(); ++ka) {
-    for (Map::InnerIterator ia(a, ka); ia; ++ia) {
-      for (Index kb = 0; kb < b.outerSize(); ++kb) {
-        for (Map::InnerIterator ib(b, kb); ib; ++ib) {
-          t.emplace_back(ia.row() * b.rows() + ib.row(), ia.col() * b.cols() + ib.col(),
-                         ia.value() * ib.value());
-        }
-      }
-    }
-  }
-  Map out(a.rows() * b.rows(), a.cols() * b.cols());
-  out.setFromTriplets(t.begin(), t.end());
-  return out;
-}
-
 Map sparse_of(const Eigen::MatrixXd& m) {
   std::vector<Triplet> t;
   for (Index j = 0; j < m.cols(); ++j) {
@@ -64,20 +45,18 @@ Map sparse_of(const Eigen::MatrixXd& m) {
   return out;
 }
 
-Map sparse_identity(Index n) {
-  Map out(n, n);
-  out.setIdentity();
-  return out;
-}
-
-/// Permutation P with P·vec(E) = vec(Eᵀ) for an r×c matrix E.
-Map transpose_permutation(Index r, Index c) {
+/// P·m for the permutation P with P·vec(E) = vec(Eᵀ), E r×c: row i + j r of m moves to row
+/// j + i c (applied to the entries, without forming P).
+Map transposed_rows(const Map& m, Index r, Index c) {
   std::vector<Triplet> t;
-  t.reserve(static_cast<std::size_t>(r * c));
-  for (Index j = 0; j < c; ++j) {
-    for (Index i = 0; i < r; ++i) t.emplace_back(j + i * c, i + j * r, 1.0);
+  t.reserve(static_cast<std::size_t>(m.nonZeros()));
+  for (Index k = 0; k < m.outerSize(); ++k) {
+    for (Map::InnerIterator it(m, k); it; ++it) {
+      const Index i = it.row() % r, j = it.row() / r;
+      t.emplace_back(j + i * c, k, it.value());
+    }
   }
-  Map out(r * c, r * c);
+  Map out(m.rows(), m.cols());
   out.setFromTriplets(t.begin(), t.end());
   return out;
 }
@@ -115,7 +94,7 @@ Expr Expr::zero(Index rows, Index cols) {
 Expr Expr::identity(Index n) { return Expr(Eigen::MatrixXd::Identity(n, n)); }
 
 Expr Expr::transpose() const {
-  return Expr(cols_, rows_, transpose_permutation(rows_, cols_) * map_, owner_);
+  return Expr(cols_, rows_, transposed_rows(map_, rows_, cols_), owner_);
 }
 
 Expr Expr::sym() const {
@@ -146,7 +125,7 @@ bool Expr::is_constant() const {
 
 bool Expr::is_symmetric(double tol) const {
   if (rows_ != cols_) return false;
-  const Map diff = transpose_permutation(rows_, cols_) * map_ - map_;
+  const Map diff = transposed_rows(map_, rows_, cols_) - map_;
   const double scale = std::max(1.0, map_.norm());
   return diff.norm() <= tol * scale;
 }
@@ -179,9 +158,24 @@ Expr operator*(const Eigen::MatrixXd& m, const Expr& e) {
     throw std::invalid_argument("lmi: cannot multiply a " + dims(m.rows(), m.cols()) + " matrix by a " +
                                 dims(e.rows(), e.cols()) + " expression");
   }
-  // vec(M E) = (I_c ⊗ M) vec(E)
-  const Map k = kron_sparse(sparse_identity(e.cols()), sparse_of(m));
-  return Expr(m.rows(), e.cols(), k * e.map(), e.owner());
+  // vec(M E) = (I_c ⊗ M) vec(E): coefficient v at cell (i, j) of E gives v·M(r, i) at cell
+  // (r, j) of M E, for every r (the Kronecker product applied without being formed).
+  const Map& em = e.map();
+  const Index er = e.rows(), mr = m.rows();
+  std::vector<Triplet> t;
+  t.reserve(static_cast<std::size_t>(em.nonZeros() * mr));
+  for (Index k = 0; k < em.outerSize(); ++k) {
+    for (Map::InnerIterator it(em, k); it; ++it) {
+      const Index i = it.row() % er, j = it.row() / er;
+      for (Index r = 0; r < mr; ++r) {
+        const double v = m(r, i) * it.value();
+        if (v != 0.0) t.emplace_back(r + j * mr, k, v);
+      }
+    }
+  }
+  Map out(mr * e.cols(), em.cols());
+  out.setFromTriplets(t.begin(), t.end());
+  return Expr(mr, e.cols(), std::move(out), e.owner());
 }
 
 Expr operator*(const Expr& e, const Eigen::MatrixXd& m) {
@@ -191,10 +185,24 @@ Expr operator*(const Expr& e, const Eigen::MatrixXd& m) {
     throw std::invalid_argument("lmi: cannot multiply a " + dims(e.rows(), e.cols()) + " expression by a " +
                                 dims(m.rows(), m.cols()) + " matrix");
   }
-  // vec(E M) = (Mᵀ ⊗ I_r) vec(E)
-  const Eigen::MatrixXd mt = m.transpose();
-  const Map k = kron_sparse(sparse_of(mt), sparse_identity(e.rows()));
-  return Expr(e.rows(), m.cols(), k * e.map(), e.owner());
+  // vec(E M) = (Mᵀ ⊗ I_r) vec(E): coefficient v at cell (i, j) of E gives v·M(j, c) at cell
+  // (i, c) of E M, for every c.
+  const Map& em = e.map();
+  const Index er = e.rows(), mc = m.cols();
+  std::vector<Triplet> t;
+  t.reserve(static_cast<std::size_t>(em.nonZeros() * mc));
+  for (Index k = 0; k < em.outerSize(); ++k) {
+    for (Map::InnerIterator it(em, k); it; ++it) {
+      const Index i = it.row() % er, j = it.row() / er;
+      for (Index c = 0; c < mc; ++c) {
+        const double v = it.value() * m(j, c);
+        if (v != 0.0) t.emplace_back(i + c * er, k, v);
+      }
+    }
+  }
+  Map out(er * mc, em.cols());
+  out.setFromTriplets(t.begin(), t.end());
+  return Expr(er, mc, std::move(out), e.owner());
 }
 
 Expr he(const Expr& e) {

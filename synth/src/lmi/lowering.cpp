@@ -64,23 +64,27 @@ struct PresolveOutcome {
 PresolveOutcome presolve_columns(const std::vector<UpperMap>& uppers, Index nvars, const Eigen::VectorXd& cost,
                                  double tol, const Problem& problem) {
   PresolveOutcome out;
-  Index total_rows = 0;
-  for (const auto& u : uppers) total_rows += u.m.rows();
-  std::vector<Eigen::Triplet<double, std::int64_t>> t;
-  Index row0 = 0;
+  // gram = Wᵀ W for the weighted coefficient rows W (one row per upper-triangle cell, weight
+  // √2 off the diagonal: the Frobenius inner product), accumulated row by row from a
+  // row-major copy of each constraint's map (each row touches few variables).
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(nvars, nvars);
   for (const auto& u : uppers) {
-    for (Index k = 1; k < u.m.outerSize(); ++k) {
-      for (Map::InnerIterator it(u.m, k); it; ++it) {
-        const auto& pq = u.cell[static_cast<std::size_t>(it.row())];
-        const double w = pq.first == pq.second ? 1.0 : std::sqrt(2.0);  // Frobenius weight
-        t.emplace_back(row0 + it.row(), k - 1, w * it.value());
+    const Eigen::SparseMatrix<double, Eigen::RowMajor, std::int64_t> rows(u.m);
+    for (Index r = 0; r < rows.outerSize(); ++r) {
+      const auto& pq = u.cell[static_cast<std::size_t>(r)];
+      const double w2 = pq.first == pq.second ? 1.0 : 2.0;
+      const std::int64_t begin = rows.outerIndexPtr()[r], end = rows.outerIndexPtr()[r + 1];
+      for (std::int64_t a = begin; a < end; ++a) {
+        const Index ka = rows.innerIndexPtr()[a];
+        if (ka == 0) continue;  // the constant column
+        const double va = w2 * rows.valuePtr()[a];
+        for (std::int64_t b = begin; b < end; ++b) {
+          const Index kb = rows.innerIndexPtr()[b];
+          if (kb != 0) gram(ka - 1, kb - 1) += va * rows.valuePtr()[b];
+        }
       }
     }
-    row0 += u.m.rows();
   }
-  Map w(total_rows, nvars);
-  w.setFromTriplets(t.begin(), t.end());
-  const Eigen::MatrixXd gram = Eigen::MatrixXd(Map(w.transpose() * w));
 
   Eigen::VectorXd scale(nvars);
   std::vector<Index> candidates;

@@ -276,7 +276,7 @@ class Ipm {
   MatrixXd M_;
   Eigen::LLT<MatrixXd> chol_;
   bool lapack_ = false;  ///< large Schur systems: LAPACK's dpotrf/dpotrs on M_ itself
-  MatrixXd G_, FX_, H_;
+  MatrixXd G_, FX_, H_;  ///< G_ = S⁻¹ F X or its transpose, FX_ = X F, H_ = the chunk's G + Gᵀ
   VectorXd acc_;
   double norm_c_ = 0.0, norm_f0_ = 0.0;
 };
@@ -361,9 +361,14 @@ void Ipm::residuals() {
   for (std::size_t b = 0; b < blocks_.size(); ++b) Rd_[b] -= blocks_[b].f0 + S_[b];
 }
 
-/// C ← A B (column-major, square n): the system BLAS from order 24 on, Eigen below.
+/// C ← A B (column-major, square n): Eigen's coefficient-wise product (columns of C as
+/// sums of columns of A) to order 16, its blocked product to 23, the system BLAS from 24 on.
 void product(const MatrixXd& A, const MatrixXd& B, MatrixXd& C) {
   const int n = static_cast<int>(A.rows());
+  if (n <= 16) {
+    C.noalias() = A.lazyProduct(B);
+    return;
+  }
   if (n < 24) {
     C.noalias() = A * B;
     return;
@@ -373,7 +378,8 @@ void product(const MatrixXd& A, const MatrixXd& B, MatrixXd& C) {
 }
 
 bool Ipm::schur() {
-  // M_ij = Σ_b tr(F_j G_i), G_i = S⁻¹ F_i X (HKM); the upper triangle is what counts.
+  // M_ij = Σ_b tr(F_j G_i), G_i = S⁻¹ F_i X (HKM); the upper triangle is what counts. Only
+  // G_i + G_iᵀ enters, and X, F_i, S⁻¹ are symmetric: rows are read as columns.
   // Matrix blocks go in chunks of variables: the symmetrised G_i of a chunk on the block's
   // support, one row per variable (H_), then M(chunk, j) = Σ_{entries of F_j} v · H_(:, s).
   constexpr Index kChunk = 32;
@@ -405,13 +411,15 @@ bool Ipm::schur() {
       for (Index j = 0; j < rows; ++j) {
         const std::size_t k = first + static_cast<std::size_t>(j);
         if (B.dense[k] != 0) {
+          // X F by columns, then Gᵀ = (X F) S⁻¹ (only G + Gᵀ enters).
           FX_.setZero();
           for (const auto& e : B.entries[k]) {
-            FX_.row(e.row) += e.value * X.row(e.col);
-            if (e.row != e.col) FX_.row(e.col) += e.value * X.row(e.row);
+            FX_.col(e.col) += e.value * X.col(e.row);
+            if (e.row != e.col) FX_.col(e.row) += e.value * X.col(e.col);
           }
-          product(Si, FX_, G_);
+          product(FX_, Si, G_);
         } else {
+          // G = Σ_entries v (S⁻¹_{:,r} X_{c,:} + S⁻¹_{:,c} X_{r,:}), rows of X = its columns.
           G_.setZero();
           for (const auto& e : B.entries[k]) {
             G_.noalias() += e.value * Si.col(e.row) * X.row(e.col);
@@ -423,12 +431,21 @@ bool Ipm::schur() {
           H_(j, s) = r == c ? G_(r, r) : G_(r, c) + G_(c, r);
         }
       }
+      // The chunk's variables are usually consecutive: then M(chunk, j) is a column segment.
+      const int v0 = B.vars[first];
+      const bool consecutive = B.vars[first + static_cast<std::size_t>(rows) - 1] == v0 + static_cast<int>(rows) - 1;
       for (std::size_t l = first; l < nv; ++l) {
-        acc_.setZero(rows);
         const auto& slots = B.support_of[l];
-        for (std::size_t e = 0; e < slots.size(); ++e) acc_ += B.entries[l][e].value * H_.col(slots[e]);
+        const auto& entries = B.entries[l];
         const int jvar = B.vars[l];
-        for (Index j = 0; j < rows; ++j) M_(B.vars[first + static_cast<std::size_t>(j)], jvar) += acc_(j);
+        if (consecutive) {
+          auto target = M_.col(jvar).segment(v0, rows);
+          for (std::size_t e = 0; e < slots.size(); ++e) target += entries[e].value * H_.col(slots[e]);
+        } else {
+          acc_.setZero(rows);
+          for (std::size_t e = 0; e < slots.size(); ++e) acc_ += entries[e].value * H_.col(slots[e]);
+          for (Index j = 0; j < rows; ++j) M_(B.vars[first + static_cast<std::size_t>(j)], jvar) += acc_(j);
+        }
       }
     }
   }
@@ -595,7 +612,7 @@ SdpSolution Ipm::run() {
     const double ratio = std::max(0.0, xs_aff / xs);
     const double sigma = std::min(1.0, ratio * ratio * ratio);
     direction(sigma * mu, true, dX_, dS_, dy_);
-    const double tau = 0.98;
+    const double tau = 0.995;
     ap = std::min(1.0, tau * step(X_, dX_, true, 1.0 / tau));
     ad = std::min(1.0, tau * step(S_, dS_, false, 1.0 / tau));
     if (ap < 1e-10 && ad < 1e-10) {
