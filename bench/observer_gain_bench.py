@@ -22,7 +22,7 @@ Strict inequalities as in the engine's default (LMI Lab feasp semantics,
 synth/include/smc/synth/lmi/options.hpp): minimise t + rho*max_k |x_k| subject to
 G_i(x) + t I >= 0 for every strict G_i(x) > 0 and t >= -1; feasible iff the returned point
 passes an eigenvalue re-check of every G_i(x) > 0 (then t* < 0). Solver tolerances 1e-8
-(as CSDP's in the engine). Bisection as lmi::bisect: feasible end 0.05/h, infeasible end
+(as the engine's). Bisection as lmi::bisect: feasible end 0.05/h, infeasible end
 1.05 pi/(2h), halve until (hi - lo) <= 1e-6 * max(|lo|, |hi|).
 
 Usage:  /usr/bin/python3 bench/observer_gain_bench.py [--synth PATH] [--repeat N]
@@ -246,7 +246,7 @@ def main():
     print(f"{'':28s}{'E_max':>14s}{'solves':>8s}{'time [s]':>11s}{'per solve [ms]':>16s}")
     print(f"{'smcsynth (in-process)':28s}{ours_row['E_max']:14.9f}{ours_row['solves']:8d}{med(ours):11.4f}"
           f"{1e3 * med(ours) / ours_row['solves']:16.3f}")
-    print(f"{'  of which CSDP solves':28s}{'':14s}{'':8s}{med(ours_solver):11.4f}")
+    print(f"{'  of which SDP solves':28s}{'':14s}{'':8s}{med(ours_solver):11.4f}")
     print(f"{'  wall, incl. process start':28s}{'':14s}{'':8s}{med(ours_wall):11.4f}")
     print(f"{'CVXOPT (in-process)':28s}{res[0]:14.9f}{res[2]:8d}{med(theirs):11.4f}{1e3 * med(theirs) / res[2]:16.3f}")
     print(f"{'  CVXOPT breakdowns':28s}{BREAKDOWNS[0] / args.repeat:14.1f} per bisection (counted as not feasible)")

@@ -10,7 +10,8 @@
 //                     vertices; N = 1 is plain Lyapunov stability)
 //   dare ID n m       then A (n×n), B (n×m), Q (n×n), R (m×m): the stabilising DARE solution
 // Prints one JSON object per problem and line: the verdict, its evidence and the median wall
-// time over R runs of building and solving (after one warm-up run), in-process.
+// time over R runs of building and solving (after one warm-up run), in-process, with the
+// allocator settings of the synth command (smc/synth/memory_tuning.hpp).
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "smc/synth/lmi/problem.hpp"
+#include "smc/synth/memory_tuning.hpp"
 #include "smc/synth/lmi/status.hpp"
 #include "smc/synth/riccati/riccati.hpp"
 
@@ -93,6 +95,8 @@ void dare(std::istream& in, const std::string& id, Eigen::Index n, Eigen::Index 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The allocator settings of the synth command (memory_tuning.hpp), so the figures are synth's.
+  (void)smc::synth::keep_freed_memory_for_reuse();
   if (argc < 2) {
     std::cerr << "usage: synthesis_growth_bench PROBLEMS [--repeat R]\n";
     return 2;

@@ -14,7 +14,8 @@ Problems (seeded, written with 17 significant digits so both sides solve the sam
 Both sides in-process, median of the repeats after one warm-up, imports excluded:
 
   * smcsynth: build/bench/synthesis_growth_bench (bench/synthesis_growth_bench.cpp: builds the
-    lmi::Problem and solves it with the engine's defaults -- CSDP, feasp semantics, eigenvalue
+    lmi::Problem and solves it with the engine's defaults -- the Auto backend (the native
+    interior point at these sizes), feasp semantics, eigenvalue
     re-check -- or calls riccati::solve_dare);
   * CVXOPT: the SAME feasp SDP as the engine (min t + rho*||x||_inf s.t. G_i(x) + t I >= 0,
     t >= -1; feasible iff the returned point passes an eigenvalue re-check), the function of

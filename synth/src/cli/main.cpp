@@ -14,6 +14,7 @@
 #include "hinf_command.hpp"
 #include "observer_gain_command.hpp"
 #include "smc/runtime/version.hpp"
+#include "smc/synth/memory_tuning.hpp"
 #include "stability_command.hpp"
 #include "surface_command.hpp"
 
@@ -79,6 +80,8 @@ std::string parse_error_message(const CLI::ParseError& e, const CLI::App* active
 }  // namespace
 
 int main(int argc, char** argv) {
+  // synth solves many LMIs, Riccati equations and simulations in a row: keep freed memory.
+  (void)smc::synth::keep_freed_memory_for_reuse();
   CLI::App app{"synth: certified analyses and synthesis for sliding-mode controllers", "synth"};
   app.set_version_flag("--version", std::string("synth ") + smc::runtime::kVersionString);
   app.require_subcommand(1);
