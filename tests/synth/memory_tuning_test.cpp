@@ -1,5 +1,7 @@
 // keep_freed_memory_for_reuse() (smc/synth/memory_tuning.hpp): with glibc, a freed 4 MiB block
-// stays in the heap for the next allocation instead of going back to the system.
+// stays in the heap for the next allocation instead of going back to the system. Under
+// AddressSanitizer, whose allocator replaces glibc's, the settings are refused (its mallopt
+// does nothing and returns 0) and the function says so.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -11,8 +13,18 @@
 #include <malloc.h>
 #endif
 
+#if defined(__SANITIZE_ADDRESS__)
+#define SMC_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SMC_TEST_ASAN 1
+#endif
+#endif
+
 TEST(MemoryTuning, AFreedBlockStaysInTheHeapForReuse) {
-#if defined(__GLIBC__)
+#if defined(SMC_TEST_ASAN)
+  EXPECT_FALSE(smc::synth::keep_freed_memory_for_reuse());
+#elif defined(__GLIBC__)
   ASSERT_TRUE(smc::synth::keep_freed_memory_for_reuse());
   constexpr std::size_t kBytes = 4u << 20;  // above glibc's default mmap threshold (128 KiB)
   const std::size_t mapped_before = mallinfo2().hblkhd;

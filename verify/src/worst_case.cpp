@@ -169,7 +169,7 @@ std::vector<double> to_unit(const UncertaintySet& set, const std::map<std::strin
   return u;
 }
 
-/// The search on this process alone (also rank 0's plan when K = 1).
+/// The search on this process alone (no exchange, or an exchange of one process).
 WorstCaseResult search_alone(const UncertaintySet& set, const SampleEvaluator& evaluator,
                              const WorstCaseOptions& options) {
   Search s;

@@ -290,7 +290,7 @@ void Ipm::start() {
     norm_f[static_cast<std::size_t>(i)] = std::sqrt(s);
   }
   double f0 = 0.0;
-  for (const Block& B : blocks_) f0 += B.diagonal ? B.f0.squaredNorm() : B.f0.squaredNorm();
+  for (const Block& B : blocks_) f0 += B.f0.squaredNorm();
   norm_f0_ = std::sqrt(f0);
   norm_c_ = sdp_.c.norm();
   const double n = static_cast<double>(order_);

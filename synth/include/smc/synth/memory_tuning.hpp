@@ -9,8 +9,9 @@
 namespace smc::synth {
 
 /// glibc: trim threshold 256 MiB, top pad 16 MiB, mmap threshold 32 MiB (so at most 256 MiB
-/// of freed memory is kept). Other C libraries: nothing. Returns whether the settings were
-/// applied. For main(): a library never changes its host process's allocator on its own.
+/// of freed memory is kept). Other C libraries, or an allocator that replaces glibc's
+/// (AddressSanitizer's): nothing. Returns whether the settings were applied. For main(): a
+/// library never changes its host process's allocator on its own.
 bool keep_freed_memory_for_reuse() noexcept;
 
 }  // namespace smc::synth
