@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "../format_number.hpp"
 #include "../riccati/blas_lapack.hpp"
 #include "smc/synth/lmi/csdp_backend.hpp"
 
@@ -567,14 +568,15 @@ SdpSolution Ipm::run() {
       break;
     }
     if (pinf <= feas_tol && dinf <= feas_tol && gap <= gap_tol) {
-      fill(sol, SdpOutcome::Solved, "native IPM: solved (relative gap " + std::to_string(gap) + ")", it);
+      fill(sol, SdpOutcome::Solved, "native IPM: solved (relative gap " + smc::synth::detail::format_number(gap, 3) + ")", it);
       break;
     }
     // No interior: the iterates grow without bound (an infeasible or unbounded program).
     const double size = std::max(y_.lpNorm<Eigen::Infinity>(), frobenius(X_));
     if (size > 1e12) {
       fill(sol, SdpOutcome::NumericalFailure,
-           "native IPM: the iterates diverge (‖y‖∞, ‖X‖ ≈ " + std::to_string(size) + "): the program seems to have no interior",
+           "native IPM: the iterates diverge (max(‖y‖∞, ‖X‖) = " + smc::synth::detail::format_number(size, 3) +
+               "): the program seems to have no interior",
            it);
       break;
     }
