@@ -230,18 +230,9 @@ class Ipm {
   Ipm(const SdpData& sdp, const SolverOptions& options)
       : sdp_(sdp), options_(options), blocks_(blocks_of(sdp)), m_(sdp.num_variables()) {
     for (const Block& B : blocks_) order_ += B.n;
-    X_ = zeros_like(blocks_);
-    S_ = zeros_like(blocks_);
-    Sinv_ = zeros_like(blocks_);
-    Rd_ = zeros_like(blocks_);
-    dX_ = zeros_like(blocks_);
-    dS_ = zeros_like(blocks_);
-    dXa_ = zeros_like(blocks_);
-    dSa_ = zeros_like(blocks_);
-    K_ = zeros_like(blocks_);
-    work_ = zeros_like(blocks_);
-    XRdSi_ = zeros_like(blocks_);
-    corr_ = zeros_like(blocks_);
+    for (Blocks* v : {&X_, &S_, &Sinv_, &Rd_, &dX_, &dS_, &dXa_, &dSa_, &K_, &work_, &XRdSi_, &corr_}) {
+      *v = zeros_like(blocks_);
+    }
     llt_x_.resize(blocks_.size());
     llt_s_.resize(blocks_.size());
     y_ = VectorXd::Zero(m_);
