@@ -274,7 +274,8 @@ class Ipm {
 };
 
 void Ipm::start() {
-  // SDPT3's infeasible starting point: X = ξI, S = ηI, y = 0.
+  // An infeasible starting point of SDPT3's form, X = ξI, S = ηI, y = 0, with ξ and η from the
+  // norms of c and the F_i over all blocks (SDPT3 takes them block by block).
   std::vector<double> norm_f(static_cast<std::size_t>(m_), 0.0);
   for (Index i = 0; i < m_; ++i) {
     double s = 0.0;

@@ -1,8 +1,8 @@
 #pragma once
-// smcsynth's own SDP solver for small programs: a dense primal–dual interior-point method
+// smcsynth's own SDP solver (up to a few thousand variables): a dense primal–dual interior point
 // with the HKM search direction (Helmberg, Rendl, Vanderbei & Wolkowicz 1996; Kojima,
-// Shindoh & Hara 1997; Monteiro 1997) and Mehrotra's predictor–corrector, from the
-// infeasible starting point of SDPT3 (Toh, Todd & Tütüncü 1999, §3). It solves the pair
+// Shindoh & Hara 1997; Monteiro 1997) and Mehrotra's predictor–corrector, from an
+// infeasible starting point of SDPT3's form (Toh, Todd & Tütüncü 1999, §3). It solves the pair
 //
 //   (P) min cᵀy  s.t.  S = Σ y_i F_i − F_0 ⪰ 0        (D) max tr(F_0 X)  s.t.  tr(F_i X) = c_i, X ⪰ 0
 //
