@@ -127,6 +127,19 @@ TEST(DualBound, SuboptimalAndNegativeParts) {
   // Diagonal block as a column vector.
   dc = check_dual_bound(d, {Eigen::Matrix2d::Zero(), Eigen::Vector2d(1.0, 0.0)}, 1e-12);
   EXPECT_TRUE(dc.valid);
+  // The column and the diagonal matrix are the same dual point, a negative entry included
+  // (projected to 0 either way): same value, residuals, trace, norm and λ_min.
+  const Eigen::Vector2d diag(0.75, -0.2);
+  const DualCheck as_column = check_dual_bound(d, {0.1 * Eigen::Matrix2d::Identity(), diag}, 1e-12);
+  const DualCheck as_matrix =
+      check_dual_bound(d, {0.1 * Eigen::Matrix2d::Identity(), Eigen::Matrix2d(diag.asDiagonal())}, 1e-12);
+  EXPECT_EQ(as_column.value, as_matrix.value);
+  EXPECT_EQ(as_column.residual, as_matrix.residual);
+  EXPECT_EQ(as_column.trace_x, as_matrix.trace_x);
+  EXPECT_EQ(as_column.x_norm, as_matrix.x_norm);
+  EXPECT_EQ(as_column.min_eigenvalue, -0.2);
+  EXPECT_EQ(as_matrix.min_eigenvalue, -0.2);
+  EXPECT_DOUBLE_EQ(as_column.trace_x, 0.2 + 0.75);
 }
 
 TEST(DualBound, ResidualInvalidatesButStillBoundsWithinABall) {

@@ -121,8 +121,9 @@ double max_abs(const Eigen::VectorXd& v) {
   return r;
 }
 
-// Factored PSD projection of one block: returns X₊ = W Wᵀ and the smallest eigenvalue
-// of sym(X) before projection.
+// Factored PSD projection of one block: returns X₊ = W Wᵀ (a diagonal block as the column of
+// its diagonal, so an LP block of any length costs O(n)) and the smallest eigenvalue of
+// sym(X) before projection.
 Eigen::MatrixXd project_block(const SdpBlock& blk, const Eigen::MatrixXd& Xb,
                               double* min_eig) {
   const auto n = static_cast<Eigen::Index>(blk.size);
@@ -132,7 +133,7 @@ Eigen::MatrixXd project_block(const SdpBlock& blk, const Eigen::MatrixXd& Xb,
     double lo = kInf;  // plain loop: see max_abs() below
     for (Eigen::Index j = 0; j < d.size(); ++j) lo = std::min(lo, d(j));
     *min_eig = lo;
-    return d.cwiseMax(0.0).asDiagonal();
+    return Eigen::MatrixXd(d.cwiseMax(0.0));
   }
   const Eigen::MatrixXd H = 0.5 * (Xb + Xb.transpose());
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
@@ -146,13 +147,18 @@ Eigen::MatrixXd project_block(const SdpBlock& blk, const Eigen::MatrixXd& Xb,
   return W * W.transpose();
 }
 
-// tr(F X) for F given by its upper-triangle entries (all blocks), X block list.
+// tr(F X) for F given by its upper-triangle entries (all blocks), X block list (a block
+// with one column and several rows is a diagonal block given by its diagonal).
 double trace_product(const std::vector<SdpEntry>& F, const std::vector<Eigen::MatrixXd>& X) {
   double t = 0.0;
   for (const SdpEntry& e : F) {
     const Eigen::MatrixXd& Xb = X[static_cast<std::size_t>(e.block)];
     const auto r = static_cast<Eigen::Index>(e.row);
     const auto c = static_cast<Eigen::Index>(e.col);
+    if (Xb.cols() == 1 && Xb.rows() > 1) {
+      t += e.value * Xb(r, 0);  // diagonal blocks have diagonal entries only
+      continue;
+    }
     t += (r == c) ? e.value * Xb(r, c) : e.value * (Xb(r, c) + Xb(c, r));
   }
   return t;
@@ -198,7 +204,7 @@ Projected project_all(const char* fn, const SdpData& data,
     if (!X[b].allFinite()) {
       p.finite = false;
       p.min_eig = kNaN;
-      p.X.push_back(Eigen::MatrixXd::Zero(n, n));
+      p.X.push_back(Eigen::MatrixXd::Zero(n, blk.kind == SdpBlockKind::Diagonal ? 1 : n));
       continue;
     }
     double me = 0.0;
@@ -206,7 +212,7 @@ Projected project_all(const char* fn, const SdpData& data,
     if (std::isnan(me)) p.finite = false;
     if (p.finite) p.min_eig = std::min(p.min_eig, me);
     sq += p.X.back().squaredNorm();
-    p.trace += p.X.back().trace();
+    p.trace += blk.kind == SdpBlockKind::Diagonal ? p.X.back().sum() : p.X.back().trace();
   }
   if (!p.finite) p.min_eig = kNaN;
   p.norm = std::sqrt(sq);

@@ -507,9 +507,7 @@ void Ipm::fill(SdpSolution& sol, SdpOutcome outcome, const std::string& message,
   sol.iterations = iterations;
   sol.y = y_;
   sol.X.clear();
-  for (std::size_t b = 0; b < blocks_.size(); ++b) {
-    sol.X.push_back(blocks_[b].diagonal ? MatrixXd(X_[b].col(0).asDiagonal()) : X_[b]);
-  }
+  for (std::size_t b = 0; b < blocks_.size(); ++b) sol.X.push_back(X_[b]);  // diagonal blocks as columns
   const double pobj = sdp_.c.dot(y_);
   double dobj = 0.0;
   for (std::size_t b = 0; b < blocks_.size(); ++b) dobj += blocks_[b].f0.cwiseProduct(X_[b]).sum();

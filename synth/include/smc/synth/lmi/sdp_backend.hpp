@@ -30,7 +30,9 @@ struct SdpSolution {
   int code = -1;                 ///< backend return code
   std::string message;           ///< its meaning
   Eigen::VectorXd y;             ///< primal point (our decision vector incl. auxiliaries)
-  std::vector<Eigen::MatrixXd> X;  ///< dual matrix, one dense block per SDP block
+  /// Dual matrix, one dense block per SDP block; a diagonal block may come as the column of
+  /// its diagonal (the native solver's do: an LP block of 2m + 1 rows stays O(m)).
+  std::vector<Eigen::MatrixXd> X;
   double primal_objective = 0.0;   ///< cᵀy
   double dual_objective = 0.0;     ///< tr(F_0 X)
   int iterations = 0;
