@@ -42,12 +42,17 @@ std::vector<double> unit_of(const std::map<std::string, double>& p) {
   return {(p.at("mass") - 10.0) / 10.0, p.at("gain") - 0.5, p.at("delay") / 0.1};
 }
 
+/// Squared distance of a point of box3() to c, in normalised coordinates.
+double squared_distance(const std::map<std::string, double>& p, const std::vector<double>& c) {
+  const std::vector<double> x = unit_of(p);
+  double d2 = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) d2 += (x[i] - c[i]) * (x[i] - c[i]);
+  return d2;
+}
+
 /// A smooth passing margin with its minimum 0.1 at c = (0.37, 0.64, 0.22), off every slab edge.
 SampleOutcome bowl(std::uint64_t, const std::map<std::string, double>& p) {
-  const std::vector<double> x = unit_of(p);
-  const double c[3] = {0.37, 0.64, 0.22};
-  double d2 = 0.0;
-  for (int i = 0; i < 3; ++i) d2 += (x[static_cast<std::size_t>(i)] - c[i]) * (x[static_cast<std::size_t>(i)] - c[i]);
+  const double d2 = squared_distance(p, {0.37, 0.64, 0.22});
   SampleOutcome o;
   o.min_margin = 0.1 + d2;
   o.pass = true;
@@ -57,10 +62,7 @@ SampleOutcome bowl(std::uint64_t, const std::map<std::string, double>& p) {
 
 /// A small failure ball (radius 0.06) around (0.81, 0.3, 0.7), in the last of two or three slabs.
 SampleOutcome planted(std::uint64_t, const std::map<std::string, double>& p) {
-  const std::vector<double> x = unit_of(p);
-  const double c[3] = {0.81, 0.3, 0.7};
-  double d2 = 0.0;
-  for (int i = 0; i < 3; ++i) d2 += (x[static_cast<std::size_t>(i)] - c[i]) * (x[static_cast<std::size_t>(i)] - c[i]);
+  const double d2 = squared_distance(p, {0.81, 0.3, 0.7});
   SampleOutcome o;
   o.min_margin = std::sqrt(d2) - 0.06;
   o.pass = o.min_margin >= 0.0;
